@@ -1,0 +1,35 @@
+# Two commands on a fresh clone (Python 3.10-3.13, nothing else):
+#   make run    create .venv with rclpy Jazzy from PyPI, run the node
+#   make test   the whole test suite (what .ci/run runs)
+PYTHON ?= python3
+VENV ?= .venv
+PY := $(VENV)/bin/python
+PARAMS ?= config/steer_feedback.yaml
+
+# DDS stays on loopback on these machines; see README "Networking".
+export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
+# The package runs from the source tree inside the venv (no install, so
+# that its 'node' executable does not shadow Node.js on PATH).
+export PYTHONPATH := $(CURDIR)$(if $(PYTHONPATH),:$(PYTHONPATH))
+
+.PHONY: run test venv bench clean
+
+venv: $(VENV)/.installed
+
+$(VENV)/.installed: requirements.txt
+	@$(PYTHON) -c 'import sys; v = sys.version_info[:2]; \
+	sys.exit(0 if (3, 10) <= v <= (3, 13) else \
+	"steer_feedback needs Python 3.10-3.13 (rclpy wheels); got %d.%d" % v)'
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -r requirements.txt
+	touch $@
+
+run: venv
+	$(PY) -m steer_feedback.node --ros-args --params-file $(PARAMS)
+
+test: venv
+	$(PY) -m pytest test
+
+clean:
+	rm -rf $(VENV) build install log .pytest_cache

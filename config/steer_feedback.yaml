@@ -1,0 +1,30 @@
+# steer_feedback defaults: Table I of Prakash, Vignati, Sabbioni, in SI.
+# ros2 run steer_feedback node --ros-args --params-file THIS_FILE
+steer_feedback:
+  ros__parameters:
+    tire:
+      vertical_load: 1962.0        # N (200 kg)
+      width: 0.145                 # m
+      diameter: 0.5042             # m
+      pressure: 250000.0           # Pa
+      construction: radial         # radial | bias
+      torsional_stiffness: 3000.0  # N m/rad
+    road:
+      friction_coefficient: 0.7
+    loop:
+      rate_hz: 1000.0              # Hz, one torque message per tick
+      integration_step: 0.001      # s, longest model sub-step
+      max_substeps: 100            # per tick
+    input:
+      timeout: 0.1                 # s of silence before an input is stale
+      rate_source: auto            # auto | topic | angle
+      rate_filter_time_constant: 0.02  # s, angle-derived rate filter
+      max_angle: 1.0               # rad
+      max_rate: 10.0               # rad/s
+      max_speed: 100.0             # m/s
+    output:
+      gain: 0.1                    # wheel N m per contact-patch N m
+      max_torque: 5.0              # N m, both signs
+      hard_max_torque: 10.0        # N m, device rating, start-up only
+      slew_rate: 200.0             # N m/s
+      fade_time: 0.2               # s

@@ -1,0 +1,1 @@
+"""Steering feedback torque from the tire's contact-patch friction moment."""

@@ -1,0 +1,338 @@
+# Copyright 2026 The steer_feedback authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The feedback loop: inputs in, model step, torque out, with no ROS import.
+
+The node's timer and the offline bag replay both drive this one class, so
+what a replay shows is what the node does.  Times are seconds on whatever
+clock the caller uses (the node's ROS clock, or a bag's time base).
+
+Data flow per tick:
+  accepted inputs (held, interval mean) -> exact model sub-steps
+  -> gain -> clamp to +-max_torque -> fade (stale input, disable)
+  -> slew-rate limit -> clamp again -> published torque.
+"""
+
+from dataclasses import dataclass, field, replace
+import math
+
+from steer_feedback.model import advance_moment, SteeringMomentModel
+from steer_feedback.model import TireParameters
+
+ANGLE, RATE, SPEED = 'angle', 'rate', 'speed'
+RATE_SOURCES = ('auto', 'topic', 'angle')
+
+
+@dataclass(frozen=True)
+class FeedbackConfig:
+    """Loop, input and output settings; defaults as shipped in the YAML."""
+
+    integration_step: float = 0.001  # s, longest sub-step
+    max_substeps: int = 100  # per tick: caps a tick's work
+    input_timeout: float = 0.1  # s of silence before an input is stale
+    fade_time: float = 0.2  # s for the output to fade fully out or in
+    rate_source: str = 'auto'  # 'auto', 'topic' or 'angle'
+    rate_filter_time_constant: float = 0.02  # s, angle-derived rate
+    max_angle: float = 1.0  # rad, |road-wheel angle| accepted
+    max_rate: float = 10.0  # rad/s, |steer rate| accepted
+    max_speed: float = 100.0  # m/s, |speed| accepted (360 km/h)
+    gain: float = 0.1  # torque at the wheel per N m of moment
+    max_torque: float = 5.0  # N m, run-time clamp of both signs
+    hard_max_torque: float = 10.0  # N m, start-up only: bounds max_torque
+    slew_rate: float = 200.0  # N m/s, largest change of the output
+
+    def __post_init__(self):
+        positive = ('integration_step', 'input_timeout', 'fade_time',
+                    'rate_filter_time_constant', 'max_angle', 'max_rate',
+                    'max_speed', 'hard_max_torque', 'slew_rate')
+        for name in positive:
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value)
+                    and value > 0.0):
+                raise ValueError(
+                    f'{name} must be finite and positive, got {value!r}')
+        for name in ('gain', 'max_torque'):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value)
+                    and value >= 0.0):
+                raise ValueError(
+                    f'{name} must be finite and >= 0, got {value!r}')
+        if not (isinstance(self.max_substeps, int) and self.max_substeps >= 1):
+            raise ValueError(
+                f'max_substeps must be an integer >= 1, got '
+                f'{self.max_substeps!r}')
+        if self.rate_source not in RATE_SOURCES:
+            raise ValueError(f'rate_source must be one of {RATE_SOURCES}, '
+                             f'got {self.rate_source!r}')
+        if self.max_torque > self.hard_max_torque:
+            raise ValueError(
+                f'max_torque {self.max_torque!r} exceeds the hard limit '
+                f'hard_max_torque {self.hard_max_torque!r}')
+
+
+@dataclass
+class InputState:
+    """One input topic: latest accepted value, its time, and the counts."""
+
+    value: float = 0.0
+    time: float = None  # of the latest accepted message; None: none yet
+    interval_sum: float = 0.0  # accepted since the last tick
+    interval_count: int = 0
+    accepted: int = 0
+    rejected: dict = field(default_factory=dict)  # reason -> count
+
+    def interval_value(self):
+        """Mean of what arrived since the last tick, else the held value."""
+        if self.interval_count:
+            return self.interval_sum / self.interval_count
+        return self.value
+
+
+@dataclass(frozen=True)
+class TickResult:
+    """What one tick publishes and reports."""
+
+    torque: float  # N m, the command for the wheel
+    moment: float  # N m, the model's M before gain and limits
+    steer_rate: float  # rad/s used over the tick
+    speed: float  # m/s used over the tick
+    rate_source: str  # 'topic', 'angle' or 'none'
+    fade: float  # 0..1, output scale of stale input and disable
+    saturated: bool  # gain x M was clamped to max_torque
+    stale: tuple  # names of inputs that are stale or never received
+    substeps: int
+
+
+class FeedbackLoop:
+    """The steering feedback loop around SteeringMomentModel."""
+
+    def __init__(self, tire: TireParameters = None,
+                 config: FeedbackConfig = None):
+        self.model = SteeringMomentModel(tire)
+        self.config = config if config is not None else FeedbackConfig()
+        self.inputs = {name: InputState() for name in (ANGLE, RATE, SPEED)}
+        self._angle_anchor = None  # (angle, time) for the derived rate
+        self._derived_rate = 0.0
+        self._last_tick = None
+        self._torque = 0.0
+        self._fade = 0.0
+        self._enabled = True
+        self._reset_requested = False
+        self._rate_source = 'none'
+        self.ticks = 0
+        self.clock_resets = 0
+        self.capped_ticks = 0  # ticks whose sub-steps were lengthened
+        self.last = TickResult(0.0, 0.0, 0.0, 0.0, 'none', 0.0, False,
+                               (ANGLE, RATE, SPEED), 0)
+
+    # -- settings, applied between ticks --------------------------------
+    def set_tire(self, tire: TireParameters):
+        """Take new tire or road parameters at the next step boundary."""
+        self.model.set_tire(tire)
+
+    def set_config(self, config: FeedbackConfig):
+        if config.hard_max_torque != self.config.hard_max_torque:
+            raise ValueError('hard_max_torque is read-only after start-up')
+        self.config = config
+
+    def update_config(self, **changes):
+        self.set_config(replace(self.config, **changes))
+
+    # -- inputs ----------------------------------------------------------
+    def _accept(self, name, value, now, limit):
+        state = self.inputs[name]
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            reason = 'not a number'
+        elif not math.isfinite(value):
+            reason = 'not finite'
+        elif abs(value) > limit:
+            reason = 'out of range'
+        elif not math.isfinite(now):
+            reason = 'bad time'
+        else:
+            state.value = float(value)
+            state.time = now
+            state.interval_sum += value
+            state.interval_count += 1
+            state.accepted += 1
+            return None
+        state.rejected[reason] = state.rejected.get(reason, 0) + 1
+        return reason
+
+    def on_angle(self, value, now):
+        """Take the road-wheel steer angle [rad]; None or why rejected."""
+        reason = self._accept(ANGLE, value, now, self.config.max_angle)
+        if reason is None:
+            self._derive_rate(float(value), now)
+        return reason
+
+    def on_rate(self, value, now):
+        """Take the road-wheel steer rate [rad/s]; None or why rejected."""
+        return self._accept(RATE, value, now, self.config.max_rate)
+
+    def on_speed(self, value, now):
+        """Take the rolling speed [m/s], negative reversing; None or why."""
+        return self._accept(SPEED, value, now, self.config.max_speed)
+
+    def _derive_rate(self, angle, now):
+        # The anchor is the first angle at each distinct time, so that
+        # messages sharing a coarse stamp still add up to the right change.
+        anchor = self._angle_anchor
+        if anchor is None or now < anchor[1]:
+            self._angle_anchor = (angle, now)
+            self._derived_rate = 0.0
+            return
+        elapsed = now - anchor[1]
+        if elapsed <= 0.0:
+            return
+        raw = (angle - anchor[0]) / elapsed
+        # First-order low-pass: quantisation steps of the angle become a
+        # bounded ripple instead of torque spikes.
+        alpha = -math.expm1(-elapsed / self.config.rate_filter_time_constant)
+        self._derived_rate += alpha * (raw - self._derived_rate)
+        limit = self.config.max_rate
+        self._derived_rate = max(-limit, min(limit, self._derived_rate))
+        self._angle_anchor = (angle, now)
+
+    def _fresh(self, name, now):
+        time = self.inputs[name].time
+        return time is not None and now - time <= self.config.input_timeout
+
+    def _select_rate(self, now):
+        """Steer rate source: returns (name, value, time of last sample)."""
+        source = self.config.rate_source
+        rate, angle = self.inputs[RATE], self.inputs[ANGLE]
+        if source == 'topic' or (source == 'auto' and self._fresh(RATE, now)):
+            return 'topic', rate.interval_value(), rate.time
+        if angle.time is not None:
+            return 'angle', self._derived_rate, angle.time
+        return 'none', 0.0, None
+
+    # -- commands ----------------------------------------------------------
+    def request_reset(self):
+        """Zero the twist at the next step; the output slews to it."""
+        self._reset_requested = True
+
+    def set_enabled(self, enabled: bool):
+        """Fade the output out (False) or back in (True) over fade_time."""
+        self._enabled = bool(enabled)
+
+    @property
+    def enabled(self):
+        return self._enabled
+
+    def _restart_time(self, now):
+        """Forget what belongs to the old time base (clock went back)."""
+        self.clock_resets += 1
+        self.model.reset()
+        for state in self.inputs.values():
+            if state.time is not None and state.time > now:
+                state.time = None
+            state.interval_sum, state.interval_count = 0.0, 0
+        self._angle_anchor = None
+        self._derived_rate = 0.0
+
+    # -- the tick ------------------------------------------------------------
+    def _integrate(self, start, end, steer_rate, speed, rate_until):
+        """Advance the model over [start, end]; returns sub-steps used."""
+        model = self.model
+        patch, limit = model.patch, model.moment_limit
+        stiffness = model.tire.torsional_stiffness
+        moment = model.moment
+        steps = 0
+        driven_end = min(end, rate_until)
+        span = driven_end - start
+        if span > 0.0:
+            cfg = self.config
+            steps = max(1, math.ceil(span / cfg.integration_step - 1e-9))
+            if steps > cfg.max_substeps:
+                steps = cfg.max_substeps
+                self.capped_ticks += 1
+            h = span / steps
+            for _ in range(steps):
+                moment = advance_moment(moment, steer_rate, speed, h,
+                                        patch.half_length, limit, stiffness)
+        else:
+            driven_end = start
+        if end > driven_end:
+            # Steering input stale for the rest of the interval: the wheel
+            # is taken as still, and the twist decays with the held speed.
+            # Exact in one step (eq 21), whatever the length.
+            moment = advance_moment(moment, 0.0, speed, end - driven_end,
+                                    patch.half_length, limit, stiffness)
+            steps += 1
+        model._twist = moment / stiffness
+        return steps
+
+    def tick(self, now) -> TickResult:
+        """Integrate up to `now`, then compute the torque to publish."""
+        cfg = self.config
+        last = self._last_tick
+        if last is not None and now < last:
+            self._restart_time(now)
+            last = None
+        if self._reset_requested:
+            self.model.reset()
+            self._reset_requested = False
+        dt = 0.0 if last is None else now - last
+        self._last_tick = now
+        self.ticks += 1
+
+        source, steer_rate, rate_time = self._select_rate(now)
+        self._rate_source = source
+        speed_state = self.inputs[SPEED]
+        speed = speed_state.interval_value()
+        rate_input = {'topic': RATE, 'angle': ANGLE}.get(source, RATE)
+        stale = tuple(name for name in (rate_input, SPEED)
+                      if not self._fresh(name, now))
+        # Before the first message of a rate source and of the speed, the
+        # model is not run at all: its output is zero.
+        started = rate_time is not None and speed_state.time is not None
+        steps = 0
+        if started and dt > 0.0:
+            rate_until = rate_time + cfg.input_timeout
+            steps = self._integrate(last, now, steer_rate, speed, rate_until)
+        for state in self.inputs.values():
+            state.interval_sum, state.interval_count = 0.0, 0
+
+        moment = self.model.moment
+        raw = cfg.gain * moment
+        clamped = max(-cfg.max_torque, min(cfg.max_torque, raw))
+        saturated = clamped != raw
+
+        goal = 1.0 if (started and not stale and self._enabled) else 0.0
+        if dt > 0.0:
+            step = dt / cfg.fade_time
+            if self._fade < goal:
+                self._fade = min(goal, self._fade + step)
+            elif self._fade > goal:
+                self._fade = max(goal, self._fade - step)
+        target = clamped * self._fade
+        max_change = cfg.slew_rate * dt
+        torque = self._torque + max(-max_change,
+                                    min(max_change, target - self._torque))
+        torque = max(-cfg.max_torque, min(cfg.max_torque, torque))
+        if not math.isfinite(torque):  # defensive: never publish a NaN
+            torque = 0.0
+        self._torque = torque
+        self.last = TickResult(torque, moment, steer_rate, speed, source,
+                               self._fade, saturated, stale, steps)
+        return self.last
+
+    def shutdown_torque(self):
+        """Return the command to send last: zero, remembered as sent."""
+        self._torque = 0.0
+        self._fade = 0.0
+        return 0.0
