@@ -1,0 +1,292 @@
+# Copyright 2026 The steer_feedback authors
+# Licensed under the Apache License, Version 2.0; see LICENSE.
+
+"""The pure model against Table I, eq 8, closed forms and an ODE solver."""
+
+import math
+
+import pytest
+from scipy import integrate
+from steer_feedback.model import advance_moment, contact_patch, euler_step
+from steer_feedback.model import friction_moment_limit, low_speed_weight
+from steer_feedback.model import moment_rate, SteeringMomentModel
+from steer_feedback.model import TireParameters, WeightedJagtModel
+
+KMH = 1.0 / 3.6
+DEG = math.pi / 180.0
+TIRE = TireParameters()
+PATCH = contact_patch(TIRE)
+LIMIT = friction_moment_limit(TIRE)
+K = TIRE.torsional_stiffness
+
+
+def test_defaults_are_table_one_in_si():
+    assert TIRE.vertical_load == pytest.approx(200 * 9.81)
+    assert (TIRE.width, TIRE.diameter, TIRE.pressure) == (0.145, 0.5042,
+                                                          250e3)
+    assert TIRE.construction == 'radial'
+    assert (TIRE.torsional_stiffness, TIRE.friction_coefficient) == (3000,
+                                                                     0.7)
+
+
+def test_contact_patch_reproduces_table_one():
+    # Table I: a = 0.0684 m, b = 0.0725 m (printed to 3 significant digits)
+    assert PATCH.half_length == pytest.approx(0.0684, abs=5e-5)
+    assert PATCH.half_width == pytest.approx(0.0725, abs=5e-5)
+    # eq 1 by hand: c k Fz^0.85 / (B^0.7 D^0.43 P^0.6), k = 0.015 B + 0.42
+    k = 0.015 * 14.5 + 0.42
+    deflection_cm = 1.5 * k * 196.2 ** 0.85 / (
+        14.5 ** 0.7 * 50.42 ** 0.43 * 2.5 ** 0.6)
+    assert PATCH.deflection == pytest.approx(deflection_cm / 100, rel=1e-12)
+
+
+def test_bias_construction_uses_its_own_factor():
+    bias = contact_patch(TireParameters(construction='bias'))
+    # eq 1 is linear in c; a goes with deflection^0.557 (eq 2)
+    assert bias.deflection / PATCH.deflection == pytest.approx(1.15 / 1.5)
+    assert bias.half_length / PATCH.half_length == pytest.approx(
+        (1.15 / 1.5) ** 0.557)
+
+
+def _eq8_adaptive(tire):
+    patch = contact_patch(tire)
+    a, b = patch.half_length, patch.half_width
+    load, mu = tire.vertical_load, tire.friction_coefficient
+
+    def dm(y, x):  # eqs 4-7
+        pressure = 5 * load / (8 * a) * (1 - (x / a) ** 4)
+        return math.hypot(x, y) * mu * pressure / (2 * b)
+    # Split at the kink of sqrt(x^2 + y^2) at the centre.
+    total = 0.0
+    for x0, x1 in ((-a, 0.0), (0.0, a)):
+        for y0, y1 in ((-b, 0.0), (0.0, b)):
+            value, _ = integrate.dblquad(dm, x0, x1, y0, y1, epsabs=0,
+                                         epsrel=1e-11)
+            total += value
+    return total
+
+
+@pytest.mark.parametrize('tire', [
+    TIRE,
+    TireParameters(vertical_load=4800.0, width=0.205, diameter=0.64,
+                   pressure=220e3),
+    TireParameters(vertical_load=500.0, construction='bias',
+                   friction_coefficient=0.3),
+])
+def test_friction_moment_limit_matches_adaptive_quadrature(tire):
+    assert friction_moment_limit(tire) == pytest.approx(
+        _eq8_adaptive(tire), rel=1e-6)
+
+
+def test_friction_moment_limit_from_table_one():
+    # Eq 8 gives 68.52 N m; Table I prints 69.28 N m (1.1 % more). See
+    # docs/model.md: no reading of eqs 1-8 that we tried reproduces it.
+    assert LIMIT == pytest.approx(68.519, abs=1e-3)
+    assert LIMIT != pytest.approx(69.28, abs=0.1)
+
+
+def test_narrow_patch_limit_tends_to_eq_10():
+    # As b -> 0 the moment arm sqrt(x^2 + y^2) -> |x| and eq 8 becomes
+    # eq 10, 5 a mu F_z / 12.
+    narrow = TireParameters(width=0.01)
+    patch = contact_patch(narrow)
+    assert patch.half_width / patch.half_length < 0.1
+    eq10 = 5 * patch.half_length * narrow.friction_coefficient \
+        * narrow.vertical_load / 12
+    assert friction_moment_limit(narrow) == pytest.approx(eq10, rel=0.02)
+    assert friction_moment_limit(narrow) > eq10
+
+
+@pytest.mark.parametrize('field, value', [
+    ('vertical_load', 0.0), ('width', -0.1), ('diameter', float('nan')),
+    ('pressure', float('inf')), ('torsional_stiffness', -1.0),
+    ('friction_coefficient', 0.0), ('construction', 'tubeless'),
+    ('width', '0.1'),
+])
+def test_invalid_parameters_name_field_and_value(field, value):
+    with pytest.raises(ValueError) as error:
+        TireParameters(**{field: value})
+    assert field in str(error.value)
+    assert repr(value) in str(error.value)
+
+
+def test_loading_branch_at_standstill_is_tanh():
+    model = SteeringMomentModel()
+    rate = 5 * DEG
+    for i in range(1, 4001):
+        moment = model.step(rate, 0.0, 0.0005)
+        if i % 400 == 0:
+            angle = rate * 0.0005 * i
+            expected = -LIMIT * math.tanh(K * angle / LIMIT)
+            assert moment == pytest.approx(expected, rel=1e-9, abs=1e-9)
+    # steering left from rest resists: negative moment, below the limit
+    assert -LIMIT < model.moment < 0.0
+    assert model.twist == pytest.approx(model.moment / K)
+
+
+def test_unloading_branch_is_linear_with_full_stiffness():
+    model = SteeringMomentModel()
+    for _ in range(1000):
+        model.step(10 * DEG, 0.0, 0.001)
+    loaded = model.moment
+    # reverse: p = 0, dM = K d(delta) until the moment crosses zero
+    model.step(-1 * DEG, 0.0, 0.01)
+    assert model.moment == pytest.approx(loaded + K * 0.01 * DEG, rel=1e-12)
+
+
+@pytest.mark.parametrize('speed_kmh', [1, 10, 100, 300])
+def test_decay_at_constant_speed_without_steering(speed_kmh):
+    speed = speed_kmh * KMH
+    model = SteeringMomentModel()
+    model.step(20 * DEG, 0.0, 0.5)
+    start = model.moment
+    rate = speed / (5 * PATCH.half_length / 6)
+    for i in range(1, 201):
+        model.step(0.0, speed, 0.0001)
+        assert model.moment == pytest.approx(
+            start * math.exp(-rate * i * 0.0001), rel=1e-9, abs=1e-12)
+
+
+def test_reversing_decays_like_forward_rolling():
+    forward, backward = SteeringMomentModel(), SteeringMomentModel()
+    for model, speed in ((forward, 2.0), (backward, -2.0)):
+        model.step(10 * DEG, 0.0, 0.3)
+        for _ in range(100):
+            model.step(3 * DEG, speed, 0.001)
+    assert backward.moment == pytest.approx(forward.moment, rel=1e-12)
+    assert abs(forward.moment) < 0.5 * LIMIT
+
+
+def _reference(rate_of_time, speed_of_time, duration, step):
+    """Radau at rtol 1e-11 on the same zero-order-hold inputs."""
+    times, moments, moment = [0.0], [0.0], 0.0
+    steps = round(duration / step)
+    for i in range(steps):
+        t0 = i * step
+        rate, speed = rate_of_time(t0), speed_of_time(t0)
+        solution = integrate.solve_ivp(
+            lambda t, y: [moment_rate(y[0], rate, speed, PATCH.half_length,
+                                      LIMIT, K)],
+            (t0, t0 + step), [moment], method='Radau', rtol=1e-11,
+            atol=1e-11 * LIMIT)
+        moment = solution.y[0, -1]
+        times.append(t0 + step)
+        moments.append(moment)
+    return times, moments
+
+
+@pytest.mark.parametrize('speed_kmh', [0, 1, 10, 100, 300])
+@pytest.mark.parametrize('step', [0.001, 0.01, 0.05])
+def test_exact_step_matches_implicit_reference(speed_kmh, step):
+    def rate(t):
+        return 5 * DEG * math.sin(2 * math.pi * 0.5 * t)
+
+    def speed(t):
+        return speed_kmh * KMH
+    duration = min(2.0, 400 * step)
+    _, reference = _reference(rate, speed, duration, step)
+    model = SteeringMomentModel()
+    errors = []
+    for i in range(round(duration / step)):
+        model.step(rate(i * step), speed(i * step), step)
+        errors.append(abs(model.moment - reference[i + 1]))
+    assert max(errors) < 1e-7 * LIMIT
+
+
+@pytest.mark.parametrize('speed_kmh', [0, 1, 10, 30, 100, 200, 300])
+def test_default_step_within_half_percent_of_continuous_reference(speed_kmh):
+    # The node holds the latest input for a step; the reference sees the
+    # continuous sinusoid of Fig. 7 (the 1 deg amplitude steer at 100 km/h
+    # and above is part of the range).
+    amplitude = 5 * DEG if speed_kmh < 100 else 1 * DEG * math.pi
+
+    def rate(t):
+        return amplitude * math.sin(math.pi * t)
+    speed = speed_kmh * KMH
+    solution = integrate.solve_ivp(
+        lambda t, y: [moment_rate(y[0], rate(t), speed, PATCH.half_length,
+                                  LIMIT, K)],
+        (0.0, 4.0), [0.0], method='Radau', rtol=1e-10, atol=1e-9,
+        dense_output=True, max_step=0.002)
+    model = SteeringMomentModel()
+    step = 0.001
+    worst = 0.0
+    for i in range(4000):
+        model.step(rate(i * step), speed, step)
+        worst = max(worst, abs(model.moment
+                               - solution.sol((i + 1) * step)[0]))
+    assert worst < 0.005 * LIMIT
+
+
+@pytest.mark.parametrize('step', [1e-4, 1e-3, 1e-2, 0.1, 1.0])
+@pytest.mark.parametrize('speed_kmh', [0, 100, 300])
+def test_never_oscillates_or_exceeds_the_limit(step, speed_kmh):
+    speed = speed_kmh * KMH
+    model = SteeringMomentModel()
+    model.step(50 * DEG, 0.0, 1.0)  # near saturation
+    previous = model.moment
+    for _ in range(50):
+        moment = model.step(0.0, speed, step)
+        assert abs(moment) <= LIMIT
+        # decay is monotonic towards zero: no sign change, no growth
+        assert moment * previous >= 0.0
+        assert abs(moment) <= abs(previous)
+        previous = moment
+    for _ in range(50):
+        assert abs(model.step(100.0, speed, step)) <= LIMIT
+
+
+def test_explicit_euler_is_unstable_where_the_exact_step_is_not():
+    # At 300 km/h, lam = V / (5a/6) = 1462 /s; Euler at dt = 10 ms
+    # multiplies the twist by (1 - 14.6) per step.
+    speed, step = 300 * KMH, 0.01
+    euler = exact = -30.0
+    for _ in range(5):
+        euler = euler_step(euler, 0.0, speed, step, PATCH.half_length,
+                           LIMIT, K)
+        exact = advance_moment(exact, 0.0, speed, step, PATCH.half_length,
+                               LIMIT, K)
+    assert abs(euler) > 1e4
+    assert abs(exact) < 1e-20
+
+
+def test_step_rejects_non_finite_input_and_keeps_state():
+    model = SteeringMomentModel()
+    model.step(0.1, 0.0, 0.1)
+    before = model.twist
+    for args in ((float('nan'), 0.0, 0.001), (0.0, float('inf'), 0.001),
+                 (0.0, 0.0, -0.001), (0.0, 0.0, float('nan'))):
+        with pytest.raises(ValueError):
+            model.step(*args)
+    assert model.twist == before
+
+
+def test_reset_and_tire_change_keep_the_limit():
+    model = SteeringMomentModel()
+    model.step(1.0, 0.0, 1.0)
+    assert model.moment == pytest.approx(-LIMIT, rel=1e-6)
+    model.set_tire(TireParameters(friction_coefficient=0.35))
+    assert model.moment_limit == pytest.approx(LIMIT / 2)
+    assert model.moment == pytest.approx(-LIMIT / 2)
+    model.reset()
+    assert model.moment == 0.0 and model.twist == 0.0
+
+
+def test_low_speed_weight_is_eq_26():
+    assert low_speed_weight(0.0, 2.5) == 1.0
+    assert low_speed_weight(1.25, 2.5) == pytest.approx(0.5)
+    assert low_speed_weight(-1.25, 2.5) == pytest.approx(0.5)
+    assert low_speed_weight(2.5, 2.5) == 0.0
+    assert low_speed_weight(30.0, 2.5) == 0.0
+
+
+def test_weighted_jagt_keeps_the_twist_but_hides_it_with_speed():
+    weighted = WeightedJagtModel(low_speed=2.5)
+    weighted.step(10 * DEG, 0.0, 0.5)
+    at_rest = weighted.moment
+    assert at_rest < -0.9 * LIMIT
+    assert weighted.step(0.0, 1.25, 1.0) == pytest.approx(0.5 * at_rest)
+    assert weighted.step(0.0, 3.0, 1.0) == 0.0
+    # Back at standstill the undecayed twist returns in full: what the
+    # exponential decay model of eq 27 does not do.
+    assert weighted.step(0.0, 0.0, 0.001) == pytest.approx(at_rest)
