@@ -22,7 +22,7 @@ clock the caller uses (the node's ROS clock, or a bag's time base).
 Data flow per tick:
   accepted inputs (held, interval mean) -> exact model sub-steps
   -> gain -> clamp to +-max_torque -> fade (stale input, disable)
-  -> slew-rate limit -> clamp again -> published torque.
+  -> slew-rate limit -> clamp to +-hard_max_torque -> published torque.
 """
 
 from dataclasses import dataclass, field, replace
@@ -214,11 +214,24 @@ class FeedbackLoop:
         """Steer rate source: returns (name, value, time of last sample)."""
         source = self.config.rate_source
         rate, angle = self.inputs[RATE], self.inputs[ANGLE]
-        if source == 'topic' or (source == 'auto' and self._fresh(RATE, now)):
+        if source == 'auto':
+            # The topic while it is fresh, else a fresh angle, else
+            # whichever was heard last (stale: the output fades).
+            if self._fresh(RATE, now):
+                source = 'topic'
+            elif self._fresh(ANGLE, now) or (
+                    angle.time is not None and (
+                        rate.time is None or angle.time > rate.time)):
+                source = 'angle'
+            else:
+                source = 'topic'
+        if source == 'topic':
+            if rate.time is None:
+                return 'none', 0.0, None
             return 'topic', rate.interval_value(), rate.time
-        if angle.time is not None:
-            return 'angle', self._derived_rate, angle.time
-        return 'none', 0.0, None
+        if angle.time is None:
+            return 'none', 0.0, None
+        return 'angle', self._derived_rate, angle.time
 
     # -- commands ----------------------------------------------------------
     def request_reset(self):
@@ -279,6 +292,8 @@ class FeedbackLoop:
     def tick(self, now) -> TickResult:
         """Integrate up to `now`, then compute the torque to publish."""
         cfg = self.config
+        if not math.isfinite(now):  # a broken clock: publish what we had
+            return self.last
         last = self._last_tick
         if last is not None and now < last:
             self._restart_time(now)
@@ -323,7 +338,9 @@ class FeedbackLoop:
         max_change = cfg.slew_rate * dt
         torque = self._torque + max(-max_change,
                                     min(max_change, target - self._torque))
-        torque = max(-cfg.max_torque, min(cfg.max_torque, torque))
+        # The target is within +-max_torque; a lowered max_torque is reached
+        # at the slew rate too.  The device rating is never exceeded.
+        torque = max(-cfg.hard_max_torque, min(cfg.hard_max_torque, torque))
         if not math.isfinite(torque):  # defensive: never publish a NaN
             torque = 0.0
         self._torque = torque

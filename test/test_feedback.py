@@ -1,0 +1,334 @@
+# Copyright 2026 The steer_feedback authors
+# Licensed under the Apache License, Version 2.0; see LICENSE.
+
+"""FeedbackLoop, the node's timer logic without ROS: inputs to torque."""
+
+import math
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+import pytest
+from steer_feedback.feedback import FeedbackConfig, FeedbackLoop
+from steer_feedback.model import SteeringMomentModel, TireParameters
+
+DEG = math.pi / 180.0
+PERIOD = 0.001
+LIMIT = SteeringMomentModel().moment_limit
+
+
+def run(loop, duration, rate=None, speed=0.0, angle=None, start=0.0,
+        period=PERIOD, inputs=True):
+    """Feed inputs and tick every period; return the tick results."""
+    results = []
+    steps = round(duration / period)
+    for i in range(steps):
+        t = start + i * period
+        if inputs:
+            if rate is not None:
+                loop.on_rate(rate(t) if callable(rate) else rate, t)
+            if angle is not None:
+                loop.on_angle(angle(t) if callable(angle) else angle, t)
+            loop.on_speed(speed(t) if callable(speed) else speed, t)
+        results.append(loop.tick(t))
+    return results
+
+
+def unlimited(**changes):
+    """A config whose output stage passes gain x M straight through."""
+    values = dict(gain=1.0, max_torque=1000.0, hard_max_torque=1000.0,
+                  slew_rate=1e6, fade_time=0.001)
+    values.update(changes)
+    return FeedbackConfig(**values)
+
+
+def test_torque_is_gain_times_model_moment():
+    loop = FeedbackLoop(config=unlimited())
+    model = SteeringMomentModel()
+    rate = 5 * DEG
+    results = run(loop, 1.0, rate=rate, speed=1.0)
+    # The first tick only starts the clock; every later tick integrates
+    # one period with the inputs that arrived by then.
+    for result in results[1:]:
+        model.step(rate, 1.0, PERIOD)
+        assert result.moment == pytest.approx(model.moment, rel=1e-12)
+    assert results[-1].torque == pytest.approx(results[-1].moment, rel=1e-9)
+    assert results[-1].rate_source == 'topic'
+
+
+def test_output_is_zero_until_every_needed_input_has_arrived():
+    loop = FeedbackLoop(config=unlimited())
+    for i in range(100):
+        loop.on_rate(1.0, i * PERIOD)  # no speed yet
+        result = loop.tick(i * PERIOD)
+        assert result.torque == 0.0 and result.moment == 0.0
+    assert 'speed' in result.stale
+    loop.on_speed(0.0, 0.1)
+    loop.tick(0.1)
+    loop.on_rate(1.0, 0.101)
+    assert loop.tick(0.101).moment < 0.0
+
+
+def test_gain_clamp_and_both_signs():
+    cfg = FeedbackConfig(gain=1.0, max_torque=5.0, slew_rate=1e6)
+    loop = FeedbackLoop(config=cfg)
+    results = run(loop, 0.5, rate=10 * DEG)
+    assert results[-1].torque == pytest.approx(-5.0)
+    assert results[-1].saturated
+    results = run(loop, 0.5, rate=-10 * DEG, start=0.5)
+    assert results[-1].torque == pytest.approx(5.0)
+    assert max(abs(r.torque) for r in results) <= 5.0
+
+
+@pytest.mark.parametrize('value', [float('nan'), float('inf'),
+                                   -float('inf'), 11.0, -11.0, True, 'x'])
+def test_rejected_rate_is_counted_and_never_reaches_the_model(value):
+    loop = FeedbackLoop(config=unlimited())
+    run(loop, 0.1, rate=1 * DEG)
+    good = loop.inputs['rate'].value
+    reason = loop.on_rate(value, 0.1)
+    assert reason in ('not finite', 'out of range', 'not a number')
+    assert loop.inputs['rate'].value == good
+    assert sum(loop.inputs['rate'].rejected.values()) == 1
+    result = loop.tick(0.1)
+    assert result.steer_rate == good
+    assert math.isfinite(result.torque)
+
+
+def test_angle_and_speed_bounds_are_configurable():
+    loop = FeedbackLoop(config=FeedbackConfig(max_angle=0.5, max_speed=50.0))
+    assert loop.on_angle(0.6, 0.0) == 'out of range'
+    assert loop.on_angle(0.4, 0.0) is None
+    assert loop.on_speed(-60.0, 0.0) == 'out of range'
+    assert loop.on_speed(-40.0, 0.0) is None
+    assert loop.on_speed(float('nan'), 0.0) == 'not finite'
+    assert loop.inputs['speed'].value == -40.0
+
+
+def test_rate_derived_from_angle_when_no_rate_topic():
+    loop = FeedbackLoop(config=unlimited(rate_filter_time_constant=0.01))
+    rate = 4 * DEG
+    # 0.01 deg quantisation of the angle, as an encoder would give
+    quantum = 0.01 * DEG
+    results = run(loop, 1.0, angle=lambda t: round(rate * t / quantum)
+                  * quantum, speed=0.0)
+    assert results[-1].rate_source == 'angle'
+    tail = [r.steer_rate for r in results[500:]]
+    assert sum(tail) / len(tail) == pytest.approx(rate, rel=0.01)
+    # the filter keeps the quantisation ripple (raw: +-quantum/period =
+    # +-10 deg/s, 250 % of the rate) to a few percent
+    assert max(abs(x - rate) for x in tail) < 0.15 * rate
+    model = SteeringMomentModel()
+    model.step(rate, 0.0, 1.0)
+    assert results[-1].moment == pytest.approx(model.moment, rel=0.01)
+
+
+def test_auto_source_switches_to_angle_when_rate_topic_stops():
+    loop = FeedbackLoop(config=unlimited())
+    run(loop, 0.5, rate=2 * DEG, angle=lambda t: 2 * DEG * t)
+    assert loop.last.rate_source == 'topic'
+    results = run(loop, 0.5, angle=lambda t: 2 * DEG * t, start=0.5)
+    assert results[-1].rate_source == 'angle'
+    assert results[-1].steer_rate == pytest.approx(2 * DEG, rel=1e-3)
+    assert not results[-1].stale
+
+
+def test_topic_source_ignores_angle():
+    loop = FeedbackLoop(config=unlimited(rate_source='topic'))
+    results = run(loop, 0.3, angle=lambda t: 5 * DEG * t)
+    assert all(r.moment == 0.0 for r in results)
+    assert 'rate' in results[-1].stale
+
+
+def test_stale_input_fades_to_zero_and_recovers_without_a_jump():
+    cfg = FeedbackConfig(gain=1.0, max_torque=10.0, slew_rate=200.0,
+                         input_timeout=0.1, fade_time=0.2)
+    loop = FeedbackLoop(config=cfg)
+    run(loop, 1.0, rate=5 * DEG)
+    held = loop.last.torque
+    assert held == pytest.approx(-10.0)
+    silent = run(loop, 0.5, start=1.0, inputs=False)
+    # torque held while fresh, then fades linearly over fade_time
+    assert silent[50].torque == pytest.approx(held)
+    gone = next(i for i, r in enumerate(silent) if r.torque == 0.0)
+    assert gone * PERIOD <= cfg.input_timeout + cfg.fade_time + 2 * PERIOD
+    for a, b in zip(silent, silent[1:]):
+        assert abs(b.torque - a.torque) <= cfg.slew_rate * PERIOD + 1e-12
+    back = run(loop, 0.5, rate=5 * DEG, start=1.5)
+    assert abs(back[0].torque) <= 10.0 * PERIOD / cfg.fade_time + 1e-9
+    steps = [abs(b.torque - a.torque) for a, b in zip(back, back[1:])]
+    # fades back in at 1/fade_time of |torque| per second: 0.05 N m a tick
+    assert max(steps) <= 10.0 * PERIOD / cfg.fade_time + 1e-9
+    assert back[-1].torque == pytest.approx(-10.0)
+
+
+def test_slew_limit_bounds_every_step():
+    cfg = FeedbackConfig(gain=1.0, max_torque=10.0, slew_rate=50.0)
+    loop = FeedbackLoop(config=cfg)
+    results = run(loop, 1.0, rate=lambda t: 50 * DEG if t < 0.5 else -50 *
+                  DEG)
+    for a, b in zip(results, results[1:]):
+        assert abs(b.torque - a.torque) <= 50.0 * PERIOD + 1e-12
+
+
+def test_reset_zeroes_the_twist_and_the_torque_follows_at_the_slew_rate():
+    cfg = FeedbackConfig(gain=1.0, max_torque=10.0, slew_rate=100.0)
+    loop = FeedbackLoop(config=cfg)
+    run(loop, 1.0, rate=5 * DEG)
+    run(loop, 0.05, rate=0.0, start=1.0)
+    assert loop.last.torque == pytest.approx(-10.0)
+    loop.request_reset()
+    results = run(loop, 0.2, rate=0.0, start=1.05)
+    assert results[0].moment == 0.0
+    assert results[0].torque == pytest.approx(-10.0 + 100.0 * PERIOD)
+    assert results[-1].torque == 0.0
+
+
+def test_disable_fades_out_and_enable_back_in():
+    cfg = FeedbackConfig(gain=1.0, max_torque=10.0, fade_time=0.2)
+    loop = FeedbackLoop(config=cfg)
+    run(loop, 1.0, rate=5 * DEG)
+    loop.set_enabled(False)
+    out = run(loop, 0.3, rate=0.0, start=1.0)
+    assert out[100].torque == pytest.approx(-5.0, rel=0.02)
+    assert out[210].torque == 0.0
+    loop.set_enabled(True)
+    back = run(loop, 0.3, rate=0.0, start=1.3)
+    assert back[100].torque == pytest.approx(-5.0, rel=0.02)
+    assert back[-1].torque == pytest.approx(-10.0)
+
+
+def test_speed_sign_flipping_decays_as_reversing_and_forward_do():
+    loop = FeedbackLoop(config=unlimited())
+    run(loop, 1.0, rate=20 * DEG)
+    start = loop.last.moment
+    speeds = run(loop, 0.2, rate=0.0, speed=lambda t: 0.5 if round(t * 1e3)
+                 % 2 else -0.5, start=1.0)
+    # |V| = 0.5 m/s throughout: the twist decays as exp(-|V| t / (5a/6))
+    a = loop.model.patch.half_length
+    expected = start * math.exp(-0.5 * 0.2 / (5 * a / 6))
+    assert speeds[-1].moment == pytest.approx(expected, rel=1e-3)
+
+
+def test_standstill_holds_the_moment():
+    loop = FeedbackLoop(config=unlimited())
+    run(loop, 1.0, rate=20 * DEG)
+    held = loop.last.moment
+    run(loop, 2.0, rate=0.0, speed=0.0, start=1.0)
+    assert loop.last.moment == pytest.approx(held, rel=1e-12)
+
+
+def test_clock_jumping_backwards_resets_cleanly():
+    cfg = FeedbackConfig(gain=1.0, max_torque=10.0, slew_rate=100.0)
+    loop = FeedbackLoop(config=cfg)
+    run(loop, 1.0, rate=5 * DEG, start=100.0)
+    assert loop.last.torque == pytest.approx(-10.0)
+    # a bag replayed in a loop: time goes back to 0
+    results = run(loop, 0.5, rate=5 * DEG, start=0.0)
+    assert loop.clock_resets == 1
+    assert results[0].moment == 0.0  # the old twist is gone
+    for a, b in zip(results, results[1:]):
+        assert abs(b.torque - a.torque) <= 100.0 * PERIOD + 1e-12
+    # and the loop runs on in the new time base
+    assert results[-1].moment < -0.9 * LIMIT
+
+
+def test_long_pause_is_integrated_with_bounded_work_and_held_speed():
+    cfg = FeedbackConfig(max_substeps=50, input_timeout=0.1)
+    loop = FeedbackLoop(config=cfg)
+    run(loop, 0.5, rate=5 * DEG, speed=1.0)
+    before = loop.model.moment
+    last = 0.5 - PERIOD
+    # a stalled process: the next tick comes 30 s later, with no input
+    result = loop.tick(last + 30.0)
+    assert result.substeps <= cfg.max_substeps + 1
+    assert loop.capped_ticks == 1
+    # steering held for input_timeout past the last message, then still;
+    # the twist decays with the held speed over the rest: all of it gone
+    model = SteeringMomentModel()
+    model._twist = before / 3000.0
+    model.step(5 * DEG, 1.0, cfg.input_timeout + PERIOD)
+    model.step(0.0, 1.0, 30.0 - cfg.input_timeout - PERIOD)
+    assert result.moment == pytest.approx(model.moment, abs=1e-9)
+    assert abs(result.moment) < 1e-6
+    assert result.stale
+
+
+def test_max_torque_is_bounded_by_the_read_only_hard_limit():
+    with pytest.raises(ValueError, match='hard'):
+        FeedbackConfig(max_torque=12.0, hard_max_torque=10.0)
+    loop = FeedbackLoop()
+    with pytest.raises(ValueError, match='read-only'):
+        loop.update_config(hard_max_torque=20.0)
+    with pytest.raises(ValueError):
+        loop.update_config(max_torque=11.0)
+    assert loop.config.max_torque == 5.0
+
+
+def test_tire_change_takes_effect_at_the_next_step():
+    loop = FeedbackLoop(config=unlimited())
+    run(loop, 1.0, rate=20 * DEG)
+    assert loop.last.moment == pytest.approx(-LIMIT, rel=1e-3)
+    loop.set_tire(TireParameters(friction_coefficient=0.35))
+    result = loop.tick(1.0)
+    assert result.moment == pytest.approx(-LIMIT / 2, rel=1e-3)
+
+
+def test_coarse_ticks_give_the_torque_of_fine_ticks():
+    # A 40 Hz /clock: 25 rate messages arrive per tick; their mean drives
+    # the interval, so the result follows the 1 kHz run closely.
+    def rate(t):
+        return 5 * DEG * math.sin(math.pi * t)
+    fine, coarse = FeedbackLoop(config=unlimited()), FeedbackLoop(
+        config=unlimited())
+    fine_results = run(fine, 4.0, rate=rate, speed=0.5)
+    worst = 0.0
+    for tick in range(1, 161):
+        t_tick = tick * 0.025
+        for i in range(25):
+            t_msg = t_tick - 0.025 + i * PERIOD
+            coarse.on_rate(rate(t_msg), t_tick - 0.025)
+            coarse.on_speed(0.5, t_tick - 0.025)
+        result = coarse.tick(t_tick)
+        fine_at = fine_results[min(round(t_tick / PERIOD), 3999)]
+        worst = max(worst, abs(result.moment - fine_at.moment))
+    assert worst < 0.01 * LIMIT
+
+
+finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
+anything = st.one_of(st.floats(width=64), st.sampled_from([1e308, -1e308]))
+event = st.one_of(
+    st.tuples(st.sampled_from(['angle', 'rate', 'speed']), anything),
+    st.tuples(st.just('tick'), st.one_of(
+        st.floats(min_value=-1.0, max_value=5.0),
+        st.floats(min_value=0.0, max_value=0.002),
+        st.just(0.0))),
+    st.tuples(st.sampled_from(['reset', 'disable', 'enable']), st.none()),
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(event, max_size=200))
+def test_invariants_hold_for_any_input_and_timing(events):
+    cfg = FeedbackConfig(gain=0.5, max_torque=4.0, hard_max_torque=6.0,
+                         slew_rate=100.0, max_substeps=20)
+    loop = FeedbackLoop(config=cfg)
+    now, previous = 0.0, 0.0
+    for kind, value in events:
+        if kind == 'tick':
+            now += value
+            result = loop.tick(now)
+            assert math.isfinite(result.torque)
+            assert math.isfinite(result.moment)
+            assert abs(result.moment) <= loop.model.moment_limit * (1 + 1e-12)
+            assert abs(result.torque) <= cfg.max_torque + 1e-12
+            assert abs(result.torque - previous) <= \
+                cfg.slew_rate * max(value, 0.0) + 1e-9
+            previous = result.torque
+        elif kind == 'reset':
+            loop.request_reset()
+        elif kind in ('disable', 'enable'):
+            loop.set_enabled(kind == 'enable')
+        else:
+            handler = getattr(loop, 'on_' + kind)
+            handler(value, now)
+            assert math.isfinite(loop.inputs[kind].value)
