@@ -34,9 +34,9 @@ def run(loop, duration, rate=None, speed=0.0, angle=None, start=0.0,
 
 
 def unlimited(**changes):
-    """A config whose output stage passes gain x M straight through."""
-    values = dict(gain=1.0, max_torque=1000.0, hard_max_torque=1000.0,
-                  slew_rate=1e6, fade_time=0.001)
+    """Return a config whose output stage passes M straight through."""
+    values = {'gain': 1.0, 'max_torque': 1000.0, 'hard_max_torque': 1000.0,
+              'slew_rate': 1e6, 'fade_time': 0.001}
     values.update(changes)
     return FeedbackConfig(**values)
 
