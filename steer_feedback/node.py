@@ -190,7 +190,8 @@ class SteerFeedbackNode(Node):
             self.get_logger().info(f'steer rate source: {self._source}')
 
     def publish_zero(self):
-        """Command zero torque: the last message the wheel gets from us."""
+        """Stop the loop and command zero torque, the wheel's last message."""
+        self._timer.cancel()
         self._torque_msg.data = self.loop.shutdown_torque()
         self._torque_pub.publish(self._torque_msg)
 
@@ -376,8 +377,8 @@ def main(args=None):
     finally:
         node.publish_zero()
         node.get_logger().info('stopped: zero torque commanded')
-        # Give DDS a moment to deliver the last message.
-        executor.spin_once(timeout_sec=0.05)
+        # Give DDS a moment to deliver it before the participant goes.
+        time.sleep(0.1)
         executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()

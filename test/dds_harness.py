@@ -1,0 +1,127 @@
+# Copyright 2026 The steer_feedback authors
+# Licensed under the Apache License, Version 2.0; see LICENSE.
+
+"""A test peer over real DDS: publishes the node's inputs, records outputs."""
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Float64
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PARAMS = os.path.join(REPO, 'config', 'steer_feedback.yaml')
+
+
+class Peer(Node):
+    """Publishes angle/rate/speed (and /clock); records torque and moment."""
+
+    def __init__(self, context, name='test_peer', namespace=''):
+        super().__init__(name, namespace=namespace, context=context)
+        self.pubs = {
+            'angle': self.create_publisher(Float64, 'steering/angle', 10),
+            'rate': self.create_publisher(Float64, 'steering/rate', 10),
+            'speed': self.create_publisher(Float64, 'wheel/speed', 10),
+        }
+        self.clock_pub = self.create_publisher(Clock, '/clock', 10)
+        self.lock = threading.Lock()
+        self.torque, self.moment = [], []
+        self.create_subscription(Float64, 'steering/feedback_torque',
+                                 self._record(self.torque), 100)
+        self.create_subscription(Float64, 'steering/contact_patch_moment',
+                                 self._record(self.moment), 100)
+
+    def _record(self, store):
+        def callback(msg):
+            with self.lock:
+                store.append((time.monotonic(), msg.data))
+        return callback
+
+    def send(self, **values):
+        for key, value in values.items():
+            self.pubs[key].publish(Float64(data=float(value)))
+
+    def send_clock(self, seconds):
+        msg = Clock()
+        msg.clock.sec = int(seconds // 1)
+        msg.clock.nanosec = int(round((seconds % 1) * 1e9))
+        if msg.clock.nanosec >= 1_000_000_000:
+            msg.clock.sec += 1
+            msg.clock.nanosec -= 1_000_000_000
+        self.clock_pub.publish(msg)
+
+    def count(self, store):
+        with self.lock:
+            return len(store)
+
+    def latest(self, store):
+        with self.lock:
+            return store[-1][1] if store else None
+
+    def values(self, store, since=0.0):
+        with self.lock:
+            return [value for stamp, value in store if stamp >= since]
+
+    def wait_for(self, predicate, timeout=10.0, what='condition'):
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if predicate():
+                return
+            time.sleep(0.002)
+        raise AssertionError(f'timed out after {timeout} s waiting for {what}')
+
+    def wait_connected(self, timeout=15.0):
+        """Wait until the node under test subscribes and publishes."""
+        self.wait_for(lambda: all(p.get_subscription_count() > 0
+                                  for p in self.pubs.values())
+                      and self.count(self.torque) > 0, timeout,
+                      'the node to connect')
+
+
+class Spinner:
+    """Spin nodes in a background thread with their own executor."""
+
+    def __init__(self, context, *nodes):
+        self.executor = SingleThreadedExecutor(context=context)
+        for node in nodes:
+            self.executor.add_node(node)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+
+    def _run(self):
+        while not self._stop.is_set():
+            self.executor.spin_once(timeout_sec=0.01)
+
+    def stop(self):
+        self._stop.set()
+        self._thread.join(timeout=5)
+        self.executor.shutdown()
+
+
+def start_node(*ros_args, params=PARAMS):
+    """Run `python -m steer_feedback.node` with the test environment."""
+    command = [sys.executable, '-m', 'steer_feedback.node', '--ros-args']
+    if params:
+        command += ['--params-file', params]
+    command += list(ros_args)
+    return subprocess.Popen(command, cwd=REPO, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+
+
+def stop_node(process, sig=signal.SIGINT, timeout=10.0):
+    """Stop a node process; return its exit code and its output."""
+    if process.poll() is None:
+        process.send_signal(sig)
+    try:
+        output, _ = process.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        output, _ = process.communicate()
+    return process.returncode, output
