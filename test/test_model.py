@@ -290,3 +290,26 @@ def test_weighted_jagt_keeps_the_twist_but_hides_it_with_speed():
     # Back at standstill the undecayed twist returns in full: what the
     # exponential decay model of eq 27 does not do.
     assert weighted.step(0.0, 0.0, 0.001) == pytest.approx(at_rest)
+
+
+def test_decay_rate_5a_over_6_follows_from_eqs_9_to_17():
+    # Rolled distance s shifts the top half's saturated shear (eq 11) and
+    # trims the bottom half's (eq 13); the initial slope over eq 10 is the
+    # -1/(5a/6) of eq 17 that sets the decay rate of eqs 18 and 21.
+    a, load, mu = PATCH.half_length, TIRE.vertical_load, 0.7
+
+    def pressure(x):
+        return 5 * load / (8 * a) * (1 - (x / a) ** 4)
+
+    def remaining(s):  # eq 15 = eq 11 + eq 13
+        top = integrate.quad(lambda x: mu * pressure(x + s) * x, -s, a - s,
+                             epsabs=1e-13)[0]
+        bottom = integrate.quad(lambda x: -mu * pressure(x) * x, -a, -s,
+                                epsabs=1e-13)[0]
+        return top + bottom
+    assert remaining(0.0) == pytest.approx(5 * a * mu * load / 12)  # eq 10
+    h = 1e-6
+    slope = (remaining(h) - remaining(0.0)) / h
+    assert slope == pytest.approx(-mu * load / 2, rel=1e-4)  # eq 16
+    assert slope / remaining(0.0) == pytest.approx(-1 / (5 * a / 6),
+                                                   rel=1e-4)  # eq 17
