@@ -43,11 +43,12 @@ Integration
 Between two input samples the steer rate and the speed are held, and for
 held inputs eqs 27-28 have a closed-form solution: linear relaxation on the
 unloading branch (p = 0) and a constant-coefficient Riccati equation on the
-loading branch (p = 1), with at most one switch, at beta = 0.  ``advance``
-uses that exact flow, so a step is unconditionally stable, never overshoots
-the friction limit and costs the same at 300 km/h as at standstill (where
-explicit Euler needs dt < 2 * (5a/6) / V, under 0.14 ms at 300 km/h).  The
-only discretisation error left is that of holding the inputs.
+loading branch (p = 1), with at most one switch, at beta = 0.
+``advance_moment`` uses that exact flow, so a step is unconditionally
+stable, never overshoots the friction limit and costs the same at 300 km/h
+as at standstill (where explicit Euler needs dt < 2 (5a/6) / V, 1.37 ms at
+300 km/h, and oscillates above half that).  The only discretisation error
+left is that of holding the inputs.  See docs/model.md.
 
 Known differences from [P]
 --------------------------
