@@ -6,8 +6,9 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 PARAMS ?= config/steer_feedback.yaml
 
-# DDS stays on loopback on these machines; see README "Networking".
-export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
+# DDS stays on loopback (see README "Networking"); to open it for one run:
+#   make run ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET
+export ROS_AUTOMATIC_DISCOVERY_RANGE = LOCALHOST
 # The package runs from the source tree inside the venv (no install, so
 # that its 'node' executable does not shadow Node.js on PATH).
 export PYTHONPATH := $(CURDIR)$(if $(PYTHONPATH),:$(PYTHONPATH))
