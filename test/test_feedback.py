@@ -332,3 +332,41 @@ def test_invariants_hold_for_any_input_and_timing(events):
             handler = getattr(loop, 'on_' + kind)
             handler(value, now)
             assert math.isfinite(loop.inputs[kind].value)
+
+
+@pytest.mark.parametrize('speed_kmh', [0, 10, 100, 300])
+def test_irregular_ticks_stay_within_half_percent_of_reference(speed_kmh):
+    # Inputs at 1 kHz, ticks whenever the timer manages (0.2 to 8 ms apart,
+    # as a loaded machine hands them out): the moment stays within 0.5 %
+    # of M_f,lim of a Radau solution of the continuous-input ODE.
+    import random
+    from scipy import integrate
+    from steer_feedback.model import moment_rate
+    amplitude = 5 * DEG if speed_kmh < 100 else math.pi * DEG
+    speed = speed_kmh / 3.6
+
+    def rate(t):
+        return amplitude * math.sin(math.pi * t)
+    model = SteeringMomentModel()
+    a, k = model.patch.half_length, model.tire.torsional_stiffness
+    reference = integrate.solve_ivp(
+        lambda t, y: [moment_rate(y[0], rate(t), speed, a, LIMIT, k)],
+        (0.0, 3.0), [0.0], method='Radau', rtol=1e-10, atol=1e-9,
+        dense_output=True, max_step=0.002)
+    loop = FeedbackLoop(config=unlimited())
+    generator = random.Random(speed_kmh)
+    t_msg, t_tick, worst = 0.0, 0.0, 0.0
+    loop.on_rate(rate(0.0), 0.0)
+    loop.on_speed(speed, 0.0)
+    loop.tick(0.0)
+    while t_tick < 3.0:
+        t_tick += generator.uniform(0.0002, 0.008)
+        while t_msg + PERIOD <= t_tick:
+            t_msg += PERIOD
+            loop.on_rate(rate(t_msg), t_msg)
+            loop.on_speed(speed, t_msg)
+        result = loop.tick(t_tick)
+        if t_tick <= 3.0:
+            worst = max(worst, abs(result.moment
+                                   - reference.sol(t_tick)[0]))
+    assert worst < 0.005 * LIMIT
