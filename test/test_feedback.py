@@ -4,6 +4,7 @@
 """FeedbackLoop, the node's timer logic without ROS: inputs to torque."""
 
 import math
+import tracemalloc
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -370,3 +371,29 @@ def test_irregular_ticks_stay_within_half_percent_of_reference(speed_kmh):
             worst = max(worst, abs(result.moment
                                    - reference.sol(t_tick)[0]))
     assert worst < 0.005 * LIMIT
+
+
+def test_a_burst_of_input_keeps_no_memory():
+    # Thousands of messages between two ticks (what the subscriptions hand
+    # over after a stall): each costs O(1) and nothing is stored.
+    loop = FeedbackLoop()
+    run(loop, 0.1, rate=0.01, angle=0.0)
+    tracemalloc.start()
+    try:
+        before = tracemalloc.take_snapshot()
+        for tick in range(20):
+            t = 0.1 + tick * PERIOD
+            for i in range(5000):
+                loop.on_rate(0.001 * (i % 7), t)
+                loop.on_angle(0.0001 * (i % 7), t)
+                loop.on_speed(1.0, t)
+                loop.on_rate(float('nan'), t)
+            loop.tick(t)
+        after = tracemalloc.take_snapshot()
+    finally:
+        tracemalloc.stop()
+    grown = sum(stat.size_diff for stat in after.compare_to(before,
+                                                            'filename'))
+    assert loop.inputs['rate'].accepted > 100_000
+    # 400 000 calls; one stored float each would be over 12 MB
+    assert grown < 64_000, grown

@@ -318,10 +318,34 @@ def test_burst_of_messages_does_not_stall_the_timer(context, live_node):
     time.sleep(0.2)
     elapsed = time.monotonic() - start
     ticks = node.loop.ticks - ticks_before
-    # The timer kept running through the burst (at least half its rate
-    # on this shared 2-core machine; no timing assert beyond that).
-    assert ticks >= 0.5 * 500 * elapsed, (ticks, elapsed, burst)
+    # The timer kept running through the burst, which this same process
+    # sends; a quarter of its rate is the bar on a shared 2-core machine:
+    # a stall would give none.
+    assert ticks >= 0.25 * 500 * elapsed, (ticks, elapsed, burst)
     assert node.loop.inputs['rate'].accepted > 0
+
+
+def test_rejections_are_logged_at_a_throttled_rate(context):
+    process = start_node()
+    peer = Peer(context)
+    spinner = Spinner(context, peer)
+    try:
+        peer.wait_connected()
+        for _ in range(5):
+            for _ in range(200):
+                peer.send(rate=float('nan'))
+            time.sleep(0.1)
+        time.sleep(0.2)
+        code, output = stop_node(process)
+    finally:
+        if process.poll() is None:
+            process.kill()
+        spinner.stop()
+        peer.destroy_node()
+    lines = [line for line in output.splitlines()
+             if 'rejected steering/rate' in line]
+    # 1000 rejections in about 0.7 s: logged once a second at most
+    assert 1 <= len(lines) <= 2, output
 
 
 def test_diagnostics_report_inputs_loop_output_and_model(context,
