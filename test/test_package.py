@@ -44,8 +44,12 @@ def workspace(tmp_path_factory):
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(os.path.join(REPO, name), target)
     env = dict(os.environ, PATH=BIN + os.pathsep + os.environ['PATH'])
+    colcon = os.path.join(BIN, 'colcon')
+    if not os.path.exists(colcon):  # a ROS machine: colcon on PATH
+        colcon = shutil.which('colcon')
+    assert colcon, 'colcon is needed: pip install colcon-core colcon-ros'
     build = subprocess.run(
-        [os.path.join(BIN, 'colcon'), 'build', '--event-handlers',
+        [colcon, 'build', '--event-handlers',
          'console_direct-'], cwd=root, env=env, capture_output=True,
         text=True, timeout=300)
     assert build.returncode == 0, build.stdout + build.stderr
