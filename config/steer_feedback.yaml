@@ -1,6 +1,6 @@
 # steer_feedback defaults: Table I of Prakash, Vignati, Sabbioni, in SI.
 # ros2 run steer_feedback node --ros-args --params-file THIS_FILE
-steer_feedback:
+/**:  # any node name and namespace: works with -r __ns:=... and __node:=...
   ros__parameters:
     tire:
       vertical_load: 1962.0        # N (200 kg)

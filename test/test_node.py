@@ -9,7 +9,7 @@ import signal
 import tempfile
 import time
 
-from dds_harness import Peer, Spinner, start_node, stop_node
+from dds_harness import PARAMS, Peer, Spinner, start_node, stop_node
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 import pytest
 from rcl_interfaces.msg import Parameter as ParameterMsg
@@ -199,6 +199,31 @@ def test_yaml_parameters_take_effect_and_bad_changes_are_refused(
     assert result.successful
     _drive(peer, 0.5, rate=20 * DEG, speed=0.0)
     assert peer.latest(peer.moment) == pytest.approx(-LIMIT, rel=1e-3)
+
+
+def test_namespaced_node_takes_the_shipped_yaml_and_relative_topics(
+        context, tmp_path):
+    # The shipped YAML is keyed '/**', so it applies under a namespace too.
+    # A copy with another gain proves it was read; topics are relative.
+    text = open(PARAMS).read()
+    assert 'gain: 0.1 ' in text
+    params = tmp_path / 'params.yaml'
+    params.write_text(text.replace('gain: 0.1 ', 'gain: 0.02 '))
+    process = start_node('-r', '__ns:=/front_left', params=str(params))
+    peer = Peer(context, namespace='front_left')
+    spinner = Spinner(context, peer)
+    try:
+        peer.wait_connected()
+        _drive(peer, 0.8, rate=20 * DEG, speed=0.0)
+        assert peer.latest(peer.moment) == pytest.approx(-LIMIT, rel=1e-3)
+        assert peer.latest(peer.torque) == pytest.approx(-0.02 * LIMIT,
+                                                         rel=1e-3)
+        names = peer.get_node_names_and_namespaces()
+        assert ('steer_feedback', '/front_left') in names
+    finally:
+        stop_node(process)
+        spinner.stop()
+        peer.destroy_node()
 
 
 @pytest.mark.parametrize('args, message', [
