@@ -28,8 +28,7 @@ Data flow per tick:
 from dataclasses import dataclass, field, replace
 import math
 
-from steer_feedback.model import advance_moment, SteeringMomentModel
-from steer_feedback.model import TireParameters
+from steer_feedback.model import SteeringMomentModel, TireParameters
 
 ANGLE, RATE, SPEED = 'angle', 'rate', 'speed'
 RATE_SOURCES = ('auto', 'topic', 'angle')
@@ -130,7 +129,6 @@ class FeedbackLoop:
         self._fade = 0.0
         self._enabled = True
         self._reset_requested = False
-        self._rate_source = 'none'
         self.ticks = 0
         self.clock_resets = 0
         self.capped_ticks = 0  # ticks whose sub-steps were lengthened
@@ -260,10 +258,6 @@ class FeedbackLoop:
     # -- the tick ------------------------------------------------------------
     def _integrate(self, start, end, steer_rate, speed, rate_until):
         """Advance the model over [start, end]; returns sub-steps used."""
-        model = self.model
-        patch, limit = model.patch, model.moment_limit
-        stiffness = model.tire.torsional_stiffness
-        moment = model.moment
         steps = 0
         driven_end = min(end, rate_until)
         span = driven_end - start
@@ -273,20 +267,15 @@ class FeedbackLoop:
             if steps > cfg.max_substeps:
                 steps = cfg.max_substeps
                 self.capped_ticks += 1
-            h = span / steps
-            for _ in range(steps):
-                moment = advance_moment(moment, steer_rate, speed, h,
-                                        patch.half_length, limit, stiffness)
+            self.model.step(steer_rate, speed, span, steps)
         else:
             driven_end = start
         if end > driven_end:
             # Steering input stale for the rest of the interval: the wheel
             # is taken as still, and the twist decays with the held speed.
             # Exact in one step (eq 21), whatever the length.
-            moment = advance_moment(moment, 0.0, speed, end - driven_end,
-                                    patch.half_length, limit, stiffness)
+            self.model.step(0.0, speed, end - driven_end)
             steps += 1
-        model._twist = moment / stiffness
         return steps
 
     def tick(self, now) -> TickResult:
@@ -306,7 +295,6 @@ class FeedbackLoop:
         self.ticks += 1
 
         source, steer_rate, rate_time = self._select_rate(now)
-        self._rate_source = source
         speed_state = self.inputs[SPEED]
         speed = speed_state.interval_value()
         rate_input = {'topic': RATE, 'angle': ANGLE}.get(source, RATE)

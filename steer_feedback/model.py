@@ -347,13 +347,16 @@ class SteeringMomentModel:
         """Return to zero twist (a relaxed tire)."""
         self._twist = 0.0
 
-    def step(self, steer_rate: float, speed: float, dt: float) -> float:
+    def step(self, steer_rate: float, speed: float, dt: float,
+             substeps: int = 1) -> float:
         """
         Advance by dt [s] with steer rate [rad/s] and speed [m/s] held.
 
-        Returns the moment M [N m] at the end of the step.  Non-finite or
-        negative dt, or non-finite inputs, raise ValueError: the state is
-        never fed a NaN.
+        The interval is taken in `substeps` equal exact steps (the same
+        result as one, to rounding, since the inputs are held; a caller that
+        changes inputs between steps calls step again).  Returns the moment
+        M [N m] at the end.  Non-finite or negative dt, or non-finite
+        inputs, raise ValueError: the state is never fed a NaN.
         """
         if not (math.isfinite(steer_rate) and math.isfinite(speed)
                 and math.isfinite(dt)) or dt < 0.0:
@@ -361,9 +364,12 @@ class SteeringMomentModel:
                 'step needs finite steer_rate and speed and a finite dt >= 0,'
                 f' got steer_rate={steer_rate!r}, speed={speed!r}, dt={dt!r}')
         stiffness = self._tire.torsional_stiffness
-        moment = advance_moment(
-            stiffness * self._twist, steer_rate, speed, dt,
-            self._patch.half_length, self._moment_limit, stiffness)
+        half_length, limit = self._patch.half_length, self._moment_limit
+        moment = stiffness * self._twist
+        h = dt / substeps
+        for _ in range(substeps):
+            moment = advance_moment(moment, steer_rate, speed, h,
+                                    half_length, limit, stiffness)
         self._twist = moment / stiffness
         return moment
 

@@ -10,7 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 import pytest
 from steer_feedback.feedback import FeedbackConfig, FeedbackLoop
-from steer_feedback.model import SteeringMomentModel, TireParameters
+from steer_feedback.model import advance_moment, SteeringMomentModel
+from steer_feedback.model import TireParameters
 
 DEG = math.pi / 180.0
 PERIOD = 0.001
@@ -245,11 +246,12 @@ def test_long_pause_is_integrated_with_bounded_work_and_held_speed():
     assert loop.capped_ticks == 1
     # steering held for input_timeout past the last message, then still;
     # the twist decays with the held speed over the rest: all of it gone
-    model = SteeringMomentModel()
-    model._twist = before / 3000.0
-    model.step(5 * DEG, 1.0, cfg.input_timeout + PERIOD)
-    model.step(0.0, 1.0, 30.0 - cfg.input_timeout - PERIOD)
-    assert result.moment == pytest.approx(model.moment, abs=1e-9)
+    patch = (loop.model.patch.half_length, LIMIT, 3000.0)
+    expected = advance_moment(before, 5 * DEG, 1.0,
+                              cfg.input_timeout + PERIOD, *patch)
+    expected = advance_moment(expected, 0.0, 1.0,
+                              30.0 - cfg.input_timeout - PERIOD, *patch)
+    assert result.moment == pytest.approx(expected, abs=1e-9)
     assert abs(result.moment) < 1e-6
     assert result.stale
 
