@@ -63,11 +63,13 @@ def float_messages(count, scale=1.0, step=10 ** 6):
 
 
 def node_topics(prefix='/', count=5):
-    return {prefix + bag.ANGLE_TOPIC: (bag.FLOAT64, float_messages(count)),
+    """Return the three inputs at 1 kHz, ramps within the node's limits."""
+    return {prefix + bag.ANGLE_TOPIC: (bag.FLOAT64,
+                                       float_messages(count, 1e-3)),
             prefix + bag.RATE_TOPIC: (bag.FLOAT64,
-                                      float_messages(count, 0.1)),
+                                      float_messages(count, 1e-3)),
             prefix + bag.SPEED_TOPIC: (bag.FLOAT64,
-                                       float_messages(count, 2.0))}
+                                       float_messages(count, 0.01))}
 
 
 def test_float64_cdr_is_what_the_typestore_writes():
@@ -128,7 +130,7 @@ def test_leading_slash_and_namespace_are_normalised(tmp_path):
     contents = bag.read_topics(path, bag.INPUTS)
     assert contents.series[bag.RATE_TOPIC].recorded == '/car1/steering/rate'
     np.testing.assert_allclose(contents.series[bag.SPEED_TOPIC].values,
-                               2.0 * np.arange(5))
+                               0.01 * np.arange(5))
 
 
 def test_match_topics_rules():
