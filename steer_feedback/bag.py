@@ -255,6 +255,15 @@ def read_topics(path, wanted, topic_map=None, required=()):
                 counts[connection.topic] = (counts.get(connection.topic, 0)
                                             + connection.msgcount)
             found = match_topics(types, wanted, topic_map)
+            for topic, recorded in found.items():
+                if recorded is None:
+                    continue
+                kinds = types[recorded]
+                if kinds != {FLOAT64}:
+                    raise BagError(
+                        f'{path}: {recorded} has message type '
+                        f'{", ".join(sorted(kinds))}; {topic} must be '
+                        f'{FLOAT64}')
             for topic in required:
                 if found.get(topic) is None or not counts.get(found[topic]):
                     what = ('has no messages' if found.get(topic)
@@ -267,15 +276,6 @@ def read_topics(path, wanted, topic_map=None, required=()):
                         f'{path}: {topic} {what}; the bag has '
                         f'{listing or "no topics"}. Map a recorded topic '
                         f'with --topic-map {topic}=RECORDED')
-            for topic, recorded in found.items():
-                if recorded is None:
-                    continue
-                kinds = types[recorded]
-                if kinds != {FLOAT64}:
-                    raise BagError(
-                        f'{path}: {recorded} has message type '
-                        f'{", ".join(sorted(kinds))}; {topic} must be '
-                        f'{FLOAT64}')
             used = {recorded: topic for topic, recorded in found.items()
                     if recorded is not None}
             contents.other_topics = {
