@@ -24,6 +24,9 @@ setup(
     entry_points={
         'console_scripts': [
             'node = steer_feedback.node:main',
+            'scenario = steer_feedback.scenario:main',
+            'replay = steer_feedback.replay:main',
+            'plot = steer_feedback.plot:main',
         ],
     },
 )
