@@ -351,8 +351,9 @@ def agreement(reference, other):
     Return how far ``other`` is from ``reference``, both (stamps, values).
 
     The reference is interpolated linearly at the other's stamps in the
-    time both cover.  Returns {'max', 'rms', 'peak', 'count'} where peak is
-    the reference's largest |value|.
+    time both cover.  Returns {'max', 'p99', 'rms', 'peak', 'count'}: the
+    largest, 99th-percentile and RMS |difference|, and the reference's
+    largest |value|.
     """
     ref_t, ref_v = (np.asarray(a) for a in reference)
     t, v = (np.asarray(a) for a in other)
@@ -363,6 +364,7 @@ def agreement(reference, other):
     base = ref_t[0]
     error = v - np.interp((t - base) * 1e-9, (ref_t - base) * 1e-9, ref_v)
     return {'max': float(np.max(np.abs(error))),
+            'p99': float(np.percentile(np.abs(error), 99)),
             'rms': float(np.sqrt(np.mean(error * error))),
             'peak': float(np.max(np.abs(ref_v))), 'count': int(len(t))}
 
@@ -779,9 +781,10 @@ def _compare(parser, args, ros_args):
             continue
         stats = agreement(reference[topic], other[topic])
         share = stats['max'] / stats['peak'] if stats['peak'] else math.nan
-        print(f'{topic}: max |diff| {stats["max"]:.4g} N m, rms '
-              f'{stats["rms"]:.4g} N m, reference peak {stats["peak"]:.4g} '
-              f'N m (max {share:.2%} of peak), {stats["count"]} samples')
+        print(f'{topic}: |diff| max {stats["max"]:.4g}, 99th percentile '
+              f'{stats["p99"]:.4g}, rms {stats["rms"]:.4g} N m; reference '
+              f'peak {stats["peak"]:.4g} N m (max {share:.2%} of it), '
+              f'{stats["count"]} samples')
     return 0
 
 

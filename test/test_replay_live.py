@@ -24,9 +24,10 @@ of M_f,lim = 68.5 N m), stated in docs/replay.md:
   the interval mean of the inputs; offline --clock-hz 40 models exactly
   that, and live agrees with it and with 1 kHz offline ticks within 2 %.
 * use_sim_time, /clock at 1 kHz, and wall time: the node's clock and the
-  replay's drift apart by DDS and scheduling delays (a few ms at
-  262 N m/s of moment change while pivot steering): RMS within 3 %, worst
-  sample within 15 %.
+  replay's drift apart by DDS and scheduling delays (a few ms, at up to
+  262 N m/s of moment change while pivot steering; a stall of the loaded
+  machine is tens of ms): RMS within 3 %, 99 % of samples within 8 %, the
+  worst within 30 %.
 """
 
 import os
@@ -89,6 +90,12 @@ def moment_agreement(result, output):
                             series[bag.MOMENT_TOPIC]), series
 
 
+def within_timing_tolerance(stats):
+    assert stats['rms'] < 0.03 * LIMIT
+    assert stats['p99'] < 0.08 * LIMIT
+    assert stats['max'] < 0.30 * LIMIT
+
+
 def test_no_node_is_a_clear_error(short_bag, tmp_path):
     done = live_replay(short_bag, tmp_path / 'out', wait=0.5)
     assert done.returncode == 1
@@ -115,8 +122,7 @@ def test_wall_time_node_agrees_with_offline(short_bag, offline, tmp_path):
     # Most of the node's 1 kHz ticks arrive; the inputs are in the bag too.
     assert stats['count'] > 1500
     assert len(series[bag.RATE_TOPIC][0]) == 3001
-    assert stats['rms'] < 0.03 * LIMIT
-    assert stats['max'] < 0.15 * LIMIT
+    within_timing_tolerance(stats)
 
 
 def test_sim_time_coarse_and_fine_clock_agree(short_bag, offline, tmp_path):
@@ -141,11 +147,10 @@ def test_sim_time_coarse_and_fine_clock_agree(short_bag, offline, tmp_path):
     stats, _ = moment_agreement(offline[None], fine)
     print('1 kHz clock vs offline:', stats)
     assert stats['count'] > 1500
-    assert stats['rms'] < 0.03 * LIMIT
-    assert stats['max'] < 0.15 * LIMIT
+    within_timing_tolerance(stats)
     fine_series, _ = replay.read_outputs(fine)
     both = replay.agreement(fine_series[bag.MOMENT_TOPIC],
                             series[bag.MOMENT_TOPIC])
     print('40 Hz vs 1 kHz clock, live:', both)
-    assert both['max'] < 0.15 * LIMIT
+    within_timing_tolerance(both)
     assert np.max(np.abs(series[bag.MOMENT_TOPIC][1])) > 0.9 * LIMIT
