@@ -34,3 +34,13 @@ test: venv
 
 clean:
 	rm -rf $(VENV) build install log .pytest_cache
+
+# docs/figures: Figs 7, 8, 9 of the paper and the w_Vlow comparison, from
+# the shipped parameters (see docs/results.md).
+.PHONY: figures
+FIGURES := fig7 fig8 fig9 wvlow
+figures: venv
+	@for name in $(FIGURES); do \
+	  $(PY) -m steer_feedback.plot --paper $$name \
+	    -o docs/figures/$$name.png --params-file $(PARAMS) || exit 1; \
+	done
