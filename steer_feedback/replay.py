@@ -255,16 +255,29 @@ def _result(loop, ticks, results, angles, start, messages, seconds):
         clock_resets=loop.clock_resets, seconds=seconds)
 
 
-def input_series(contents):
-    """Return the bag's input series as (topic, stamps, values) to write."""
-    return [(topic, contents.series[topic].stamps,
-             contents.series[topic].values)
-            for topic in bag.INPUTS if topic in contents.series]
+def input_series(contents, until=None):
+    """Return the input series as (topic, stamps, values), to ``until``."""
+    series = []
+    for topic in bag.INPUTS:
+        if topic in contents.series:
+            stamps = contents.series[topic].stamps
+            values = contents.series[topic].values
+            if until is not None:
+                keep = stamps <= until
+                stamps, values = stamps[keep], values[keep]
+            series.append((topic, stamps, values))
+    return series
 
 
-def write_output(path, contents, outputs, storage='mcap', custom=None):
-    """Write the inputs and outputs {topic: (stamps, values)} as a bag."""
-    series = input_series(contents)
+def write_output(path, contents, outputs, storage='mcap', custom=None,
+                 until=None):
+    """
+    Write the inputs and outputs {topic: (stamps, values)} as a bag.
+
+    until: the last input stamp [ns] to write (an interrupted live replay
+    writes only what it published).
+    """
+    series = input_series(contents, until)
     for topic in bag.OUTPUTS:
         if topic in outputs:
             stamps, values = outputs[topic]
@@ -385,6 +398,7 @@ class LiveReplay:
         self.outputs = {topic: ([], []) for topic in bag.OUTPUTS}
         self.late_max = 0.0  # s, worst lateness of a publication
         self.published = 0
+        self.last_published = None  # ns, stamp of the last input sent
         self.interrupted = False
         self._clock = None  # ns, latest /clock published
         self._wall0 = None
@@ -536,6 +550,7 @@ class LiveReplay:
                 msg.data = value
                 topic_pubs[kind].publish(msg)
                 self.published += 1
+                self.last_published = stamp
         self.late_max = late_max
         tail_end = time.monotonic() + self.tail
         while time.monotonic() < tail_end and not self.interrupted:
@@ -755,7 +770,8 @@ def _live(parser, args, ros_args):
     write_output(args.output, contents, received, storage=args.storage,
                  custom={'steer_feedback.replay': 'live',
                          'steer_feedback.clock_hz': (
-                             f'{args.clock_hz:g}' if args.clock else 'none')})
+                             f'{args.clock_hz:g}' if args.clock else 'none')},
+                 until=_published_until(live))
     print(f'replay live: published {live.published} messages'
           f'{" and /clock at %g Hz" % args.clock_hz if args.clock else ""};'
           f' received {counts[bag.TORQUE_TOPIC]} torque and '
@@ -768,6 +784,13 @@ def _live(parser, args, ros_args):
     if not any(counts.values()):
         raise LiveError('the node published no output during the replay')
     return 0
+
+
+def _published_until(live):
+    """Return the last input stamp to write: all, or what was published."""
+    if not live.interrupted:
+        return None
+    return live.last_published if live.last_published is not None else -1
 
 
 def _compare(parser, args, ros_args):
