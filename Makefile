@@ -44,3 +44,14 @@ figures: venv
 	  $(PY) -m steer_feedback.plot --paper $$name \
 	    -o docs/figures/$$name.png --params-file $(PARAMS) || exit 1; \
 	done
+
+# Benchmarks of issue 5, not tests (docs/performance.md): loop timing,
+# latency, replay speed, accuracy; a few minutes.  BENCH_ARGS='--quick'
+# for a smoke run; 'bench/profile.py' for the profiler evidence.
+BENCH_ARGS ?=
+bench: venv $(VENV)/.bench-installed
+	ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST $(PY) bench/run.py $(BENCH_ARGS)
+
+$(VENV)/.bench-installed: bench/requirements.txt $(VENV)/.installed
+	$(PY) -m pip install --quiet -r bench/requirements.txt
+	touch $@

@@ -1,0 +1,152 @@
+# Copyright 2026 The steer_feedback authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Model cost: nanoseconds per integration sub-step and per 1 kHz tick.
+
+No ROS.  timeit over many calls, repeated: each repeat gives one figure,
+and the table shows min/median/max over the repeats.  "Hot" is a tight
+loop (code and data in cache); "after a sleep" times single ticks that
+follow a 0.9 ms sleep, as the node's ticks follow the executor's wait.
+"""
+
+import math
+import time
+import timeit
+
+import benchlib  # noqa: F401  (repository on sys.path)
+from benchlib import percentile, spread
+from steer_feedback.feedback import FeedbackConfig, FeedbackLoop
+from steer_feedback.model import advance_moment, euler_step, SteeringMomentModel
+
+PERIOD = 0.001  # s, the 1 kHz tick
+STEP = FeedbackConfig().integration_step
+
+
+def _per_call_ns(function, number, repeats):
+    return [t / number * 1e9 for t in timeit.repeat(function, number=number,
+                                                    repeat=repeats)]
+
+
+def substep_costs(number=100000, repeats=7):
+    """advance_moment on each branch, and euler_step, per call."""
+    model = SteeringMomentModel()
+    a, limit = model.patch.half_length, model.moment_limit
+    stiffness = model.tire.torsional_stiffness
+    rate, speed = math.radians(5.0), 10.0 / 3.6
+    cases = {
+        # a positive steer rate drives the moment negative: loading when
+        # it is already negative, unloading (towards zero) when positive
+        'exact: loading (Riccati)': (-10.0, rate),
+        'exact: unloading': (10.0, rate),
+        'exact: unloading through zero': (0.05, rate),
+        'exact: no steering (decay)': (10.0, 0.0),
+    }
+    found = {}
+    for name, (moment, steer) in cases.items():
+        found[name] = spread(_per_call_ns(
+            lambda m=moment, s=steer: advance_moment(m, s, speed, STEP, a, limit, stiffness),
+            number, repeats))
+    found['euler (baseline)'] = spread(_per_call_ns(
+        lambda: euler_step(-10.0, rate, speed, STEP, a, limit, stiffness), number, repeats))
+    return found
+
+
+def _fed_loop():
+    """Return a FeedbackLoop run through 1 s of 1 kHz inputs, faded in."""
+    loop = FeedbackLoop()
+    loop.tick(0.0)
+    for k in range(1, 1001):
+        _feed(loop, k)
+        loop.tick(k * PERIOD)
+    return loop, 1001
+
+
+def _feed(loop, k):
+    t = k * PERIOD
+    loop.on_rate(math.radians(5.0) * math.sin(math.pi * t), t)
+    loop.on_speed(10.0 / 3.6, t)
+
+
+def tick_costs(number=20000, repeats=7):
+    """FeedbackLoop.tick at 1 kHz, default step (one sub-step a tick)."""
+    loop, k0 = _fed_loop()
+    counter = [k0]
+
+    def inputs_and_tick():
+        k = counter[0]
+        counter[0] = k + 1
+        _feed(loop, k)
+        loop.tick(k * PERIOD)
+
+    def inputs_only():
+        k = counter[0]
+        counter[0] = k + 1
+        _feed(loop, k)
+    with_inputs = _per_call_ns(inputs_and_tick, number, repeats)
+    inputs = _per_call_ns(inputs_only, number, repeats)
+    # Tick alone: the same sequence, inputs fed untimed between ticks.
+    tick_only = []
+    for _ in range(repeats):
+        spent = 0.0
+        for _ in range(number):
+            k = counter[0]
+            counter[0] = k + 1
+            _feed(loop, k)
+            start = time.perf_counter()
+            loop.tick(k * PERIOD)
+            spent += time.perf_counter() - start
+        tick_only.append(spent / number * 1e9)
+    substeps = loop.last.substeps
+    return {'tick': spread(tick_only), 'tick_with_two_inputs': spread(with_inputs),
+            'two_inputs': spread(inputs), 'substeps_per_tick': substeps}
+
+
+def tick_after_sleep(ticks=600, repeats=5, sleep=0.0009):
+    """Median single-tick time after a sleep: caches gone cold, as live."""
+    loop, k = _fed_loop()
+    medians = []
+    for _ in range(repeats):
+        spent = []
+        for _ in range(ticks):
+            _feed(loop, k)
+            time.sleep(sleep)
+            start = time.perf_counter()
+            loop.tick(k * PERIOD)
+            spent.append(time.perf_counter() - start)
+            k += 1
+        medians.append(percentile(spent, 50) * 1e9)
+    return spread(medians)
+
+
+def run(log=print):
+    results = {'substep_ns': substep_costs(), 'tick_ns': tick_costs(),
+               'tick_after_sleep_ns': tick_after_sleep(), 'period_s': PERIOD,
+               'integration_step_s': STEP}
+    tick = results['tick_ns']['tick']['median']
+    results['tick_share_of_period'] = spread(
+        [t * 1e-9 / PERIOD for t in results['tick_ns']['tick']['runs']])
+    results['tick_with_inputs_share_of_period'] = spread(
+        [t * 1e-9 / PERIOD for t in results['tick_ns']['tick_with_two_inputs']['runs']])
+    results['tick_after_sleep_share_of_period'] = spread(
+        [t * 1e-9 / PERIOD for t in results['tick_after_sleep_ns']['runs']])
+    log(f'  model: sub-step {results["substep_ns"]["exact: loading (Riccati)"]["median"]:.0f}'
+        f' ns (loading), tick {tick:.0f} ns hot, '
+        f'{results["tick_after_sleep_ns"]["median"]:.0f} ns after a sleep')
+    return results
+
+
+if __name__ == '__main__':
+    import json
+    print(json.dumps(run(), indent=1))

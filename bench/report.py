@@ -1,0 +1,247 @@
+# Copyright 2026 The steer_feedback authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Markdown tables and target verdicts from a bench results JSON.
+
+Every repeated figure is shown as ``median (min-max)`` over the repeats.
+Run alone to redo the tables of a saved run:
+    python bench/report.py bench/results/latest.json
+"""
+
+import math
+import sys
+
+import benchlib
+
+TICK_SHARE = 0.05  # a tick's work under 5 % of its period
+P99_SLACK_MS = 0.5  # p99 tick interval within 0.5 ms of the period
+REPLAY_X = 1000.0  # offline replay at least 1000x real time
+ERROR_SHARE = 0.005  # error under 0.5 % of M_f,lim
+
+
+def _fmt(value, digits=3):
+    if value is None:
+        return 'n/a'
+    if isinstance(value, float) and math.isinf(value):
+        return 'diverges'
+    if value == 0:
+        return '0'
+    magnitude = abs(value)
+    if magnitude >= 100:
+        return f'{value:.0f}'
+    if magnitude >= 0.01:
+        return f'{value:.{digits}g}'
+    return f'{value:.2e}'
+
+
+def mmm(figure, scale=1.0, digits=3):
+    """'median (min-max)' of a spread dict."""
+    if figure is None or figure.get('median') is None:
+        return 'n/a'
+    low, mid, high = (figure[k] * scale for k in ('min', 'median', 'max'))
+    return f'{_fmt(mid, digits)} ({_fmt(low, digits)}-{_fmt(high, digits)})'
+
+
+def pct(figure):
+    return mmm(figure, 100.0, 2)
+
+
+def _table(header, rows):
+    lines = ['| ' + ' | '.join(header) + ' |', '|' + '---|' * len(header)]
+    lines += ['| ' + ' | '.join(str(c) for c in row) + ' |' for row in rows]
+    return '\n'.join(lines)
+
+
+def _yes(flag):
+    return 'met' if flag else '**not met**'
+
+
+def model_section(model):
+    rows = [[name, mmm(figure)] for name, figure in model['substep_ns'].items()]
+    tick = model['tick_ns']
+    rows += [
+        ['FeedbackLoop.tick, 1 kHz, 1 sub-step (hot)', mmm(tick['tick'])],
+        ['on_rate + on_speed (the two inputs of a tick)', mmm(tick['two_inputs'])],
+        ['tick + its two inputs (hot)', mmm(tick['tick_with_two_inputs'])],
+        ['FeedbackLoop.tick after a 0.9 ms sleep (cold, as live)',
+         mmm(model['tick_after_sleep_ns'])],
+    ]
+    shares = [
+        ['FeedbackLoop.tick (hot)', pct(model['tick_share_of_period'])],
+        ['tick + its two inputs (hot)', pct(model['tick_with_inputs_share_of_period'])],
+        ['FeedbackLoop.tick after a sleep', pct(model['tick_after_sleep_share_of_period'])],
+    ]
+    return ('### Model cost\n\n' + _table(['work', 'ns per call'], rows) + '\n\n'
+            + _table(['work', 'share of the 1 ms period [%]'], shares))
+
+
+def loop_section(loop):
+    rows = []
+    for c in loop['configurations']:
+        rows.append([
+            c['label'], f'{c["target_hz"]:g}', mmm(c['achieved_hz']),
+            mmm(c['interval_ms.median']), mmm(c['interval_ms.p99']),
+            mmm(c['interval_ms.max']), mmm(c['p99_minus_period_ms']),
+            mmm(c['received_interval_ms.p99']), pct(c['cpu_share'])])
+    timing = _table(['executor', 'target [Hz]', 'achieved [Hz]', 'interval median [ms]',
+                     'interval p99 [ms]', 'interval max [ms]', 'p99 - period [ms]',
+                     'arrival p99 [ms]', 'CPU [% of a core]'], rows)
+    rows = []
+    for c in loop['configurations']:
+        rows.append([
+            c['label'], f'{c["target_hz"]:g}', mmm(c['work_us.median']),
+            mmm(c['work_us.p99']), pct(c['work_share_median']),
+            mmm(c['loop_tick_us.median']), pct(c['loop_tick_share_median']),
+            mmm(c['torque_publish_us.median']), mmm(c['moment_publish_us.median'])])
+    work = _table(['executor', 'rate [Hz]', 'callback median [us]', 'callback p99 [us]',
+                   'callback share [%]', 'FeedbackLoop.tick median [us]',
+                   'FeedbackLoop.tick share [%]', 'torque publish median [us]',
+                   'moment publish median [us]'], rows)
+    return (f'### Loop timing\n\n{loop["inputs"]}; driver on the '
+            f'{loop["driver_executor"]} executor; {loop["window_s"]:g} s window after '
+            f'{loop["warmup_s"]:g} s warm-up.\n\n' + timing
+            + '\n\nWork inside the timer callback (live node, timed from the inside):\n\n'
+            + work)
+
+
+def latency_section(latency):
+    rows = []
+    for c in latency['configurations']:
+        rows.append([
+            c['executor'], mmm(c['relay_ms.median']), mmm(c['relay_ms.p99']),
+            mmm(c['node_ms.median']), mmm(c['node_ms.p99']),
+            mmm(c['added_median_ms']), mmm(c['ratio_median']), mmm(c['bound_median']),
+            _yes(c['met_median']), mmm(c['ratio_p99']), mmm(c['bound_p99']),
+            _yes(c['met_p99'])])
+    return ('### Latency\n\n' + _table(
+        ['executor (node and relay)', 'relay median [ms]', 'relay p99 [ms]',
+         'node median [ms]', 'node p99 [ms]', 'node - relay, median [ms]',
+         'ratio of medians', 'bound 1 + T/relay', 'median target', 'ratio of p99s',
+         'bound at p99', 'p99'], rows)
+        + f'\n\n{latency["configurations"][0]["probes_per_run"]} steps per run, '
+        f'{latency["configurations"][0]["pairs"]} node/relay pairs per executor; prober on '
+        f'the {latency["prober_executor"]} executor.')
+
+
+def replay_section(replay):
+    rows = [['FeedbackLoop fed and ticked at 1 kHz (no bag)', mmm(replay['loop_x_realtime'])]]
+    if 'offline_error' in replay:
+        rows.append(['steer_feedback.replay offline', replay['offline_error']])
+    else:
+        for key, text in (('read', 'offline: bag read (rosbags, MCAP)'),
+                          ('loop', 'offline: loop (replay.replay)'),
+                          ('write', 'offline: output bag write'),
+                          ('total', 'offline: read + loop + write'),
+                          ('cli', 'offline CLI, whole process')):
+            rows.append([text, mmm(replay[f'offline_{key}_x_realtime'])])
+    return ('### Replay throughput\n\n60 s of inputs at 1 kHz (angle, rate, speed: '
+            '180k messages, 60k ticks).\n\n'
+            + _table(['what', 'multiple of real time'], rows))
+
+
+def accuracy_section(accuracy):
+    rows = []
+    for r in accuracy['rows']:
+        rows.append([
+            r['case'], pct_value(r['peak_moment_1ms']), pct_value(r['exact_1ms']),
+            pct_value(r['euler_1ms']), pct_value(r['exact_10ms']),
+            pct_value(r['euler_10ms']), pct_value(r['exact_midpoint_10ms']),
+            _fmt(max(r['loop_vs_exact_1ms'], r['loop_vs_exact_10ms']) * 100.0),
+            _fmt(max(r['reference_spread_1ms'], r['reference_spread_10ms']) * 100.0)])
+    return ('### Accuracy\n\nLargest |M - M_ref| over the run, % of M_f,lim = '
+            f'{accuracy["moment_limit_nm"]:.2f} N m; inputs sampled at the start of each '
+            'step and held (zero-order hold).  Deterministic: one run.\n\n' + _table(
+                ['scenario', 'peak |M_ref|', 'exact 1 ms', 'Euler 1 ms', 'exact 10 ms',
+                 'Euler 10 ms', 'exact 10 ms, mid-step inputs', 'FeedbackLoop vs exact',
+                 'Radau vs LSODA'], rows))
+
+
+def pct_value(value):
+    return _fmt(value * 100.0 if value is not None else None)
+
+
+def verdicts(results):
+    """(target, figure, met) for each target of issue 5."""
+    out = []
+    model = results.get('model')
+    loop = results.get('loop')
+    if model:
+        share = model['tick_share_of_period']
+        out.append(('tick work < 5 % of the period: FeedbackLoop.tick, hot',
+                    pct(share) + ' %', share['max'] < TICK_SHARE))
+        share = model['tick_after_sleep_share_of_period']
+        out.append(('tick work < 5 %: FeedbackLoop.tick after a sleep', pct(share) + ' %',
+                    share['max'] < TICK_SHARE))
+    if loop:
+        for c in loop['configurations']:
+            if c['target_hz'] != 1000.0:
+                continue
+            share = c['loop_tick_share_median']
+            out.append((f'tick work < 5 %: FeedbackLoop.tick in the live node ({c["label"]})',
+                        pct(share) + ' %', share['max'] < TICK_SHARE))
+            share = c['work_share_median']
+            out.append((f'tick work < 5 %: whole timer callback, publishing ({c["label"]})',
+                        pct(share) + ' %', share['max'] < TICK_SHARE))
+        for c in loop['configurations']:
+            if c['target_hz'] != 1000.0:
+                continue
+            slack = c['p99_minus_period_ms']
+            out.append((f'p99 interval within 0.5 ms of 1 ms ({c["label"]})',
+                        mmm(slack) + ' ms over', slack['max'] <= P99_SLACK_MS))
+    for c in (results.get('latency') or {}).get('configurations', []):
+        out.append((f'latency ratio <= 1 + T/relay, medians ({c["executor"]})',
+                    f'{mmm(c["ratio_median"])} vs {mmm(c["bound_median"])}',
+                    c['met_median']))
+    replay = results.get('replay')
+    if replay:
+        x = replay['loop_x_realtime']
+        out.append(('replay >= 1000x: FeedbackLoop alone', mmm(x) + 'x',
+                    x['min'] >= REPLAY_X))
+        if 'offline_total_x_realtime' in replay:
+            x = replay['offline_total_x_realtime']
+            out.append(('replay >= 1000x: replay offline, bag to bag', mmm(x) + 'x',
+                        x['min'] >= REPLAY_X))
+    accuracy = results.get('accuracy')
+    if accuracy:
+        for key, text in (('exact_1ms', 'exact flow, 1 ms'), ('exact_10ms', 'exact flow, 10 ms'),
+                          ('euler_1ms', 'Euler, 1 ms'), ('euler_10ms', 'Euler, 10 ms')):
+            worst = max(r[key] for r in accuracy['rows'])
+            case = max(accuracy['rows'], key=lambda r: r[key])['case']
+            out.append((f'error < 0.5 % of M_f,lim, every scenario: {text}',
+                        f'worst {pct_value(worst)} % ({case})', worst < ERROR_SHARE))
+    return out
+
+
+def markdown(results):
+    m = results['machine']
+    parts = [
+        f'Run {results["started"]} on git {m["git"]}: {m["nproc"]} CPUs '
+        f'({m["cpu_model"]}), Linux {m["kernel"]}, Python {m["python"]}, rclpy '
+        f'{m["rclpy"]}, {m["rmw"]}, numpy {m["numpy"]}, scipy {m["scipy"]}, rosbags '
+        f'{m["rosbags"]}; load average {m["load_average"][0]:.2f} at the start, '
+        f'{results["load_average_end"][0]:.2f} at the end; {results["repeats"]} repeats; '
+        f'took {results["seconds"]:.0f} s; ROS domain {results["ros_domain_id"]}.',
+        '### Targets\n\n' + _table(['target', 'measured', 'verdict'],
+                                   [[t, f, _yes(ok)] for t, f, ok in verdicts(results)])]
+    for key, section in (('model', model_section), ('loop', loop_section),
+                         ('latency', latency_section), ('replay', replay_section),
+                         ('accuracy', accuracy_section)):
+        if results.get(key):
+            parts.append(section(results[key]))
+    return '\n\n'.join(parts) + '\n'
+
+
+if __name__ == '__main__':
+    sys.stdout.write(markdown(benchlib.read_json(sys.argv[1])))
