@@ -27,4 +27,5 @@
       max_torque: 5.0              # N m, both signs
       hard_max_torque: 10.0        # N m, device rating, start-up only
       slew_rate: 200.0             # N m/s
+      max_step: 1.0                # N m per tick, however long the tick
       fade_time: 0.2               # s

@@ -51,24 +51,24 @@ class FeedbackConfig:
     max_torque: float = 5.0  # N m, run-time clamp of both signs
     hard_max_torque: float = 10.0  # N m, start-up only: bounds max_torque
     slew_rate: float = 200.0  # N m/s, largest change of the output
+    max_step: float = 1.0  # N m, largest change in one tick, however long
 
     def __post_init__(self):
         positive = ('integration_step', 'input_timeout', 'fade_time',
                     'rate_filter_time_constant', 'max_angle', 'max_rate',
-                    'max_speed', 'hard_max_torque', 'slew_rate')
+                    'max_speed', 'hard_max_torque', 'slew_rate', 'max_step')
         for name in positive:
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value)
-                    and value > 0.0):
-                raise ValueError(
-                    f'{name} must be finite and positive, got {value!r}')
+            if not (_is_number(getattr(self, name))
+                    and getattr(self, name) > 0.0):
+                raise ValueError(f'{name} must be finite and positive, got '
+                                 f'{getattr(self, name)!r}')
         for name in ('gain', 'max_torque'):
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value)
-                    and value >= 0.0):
-                raise ValueError(
-                    f'{name} must be finite and >= 0, got {value!r}')
-        if not (isinstance(self.max_substeps, int) and self.max_substeps >= 1):
+            if not (_is_number(getattr(self, name))
+                    and getattr(self, name) >= 0.0):
+                raise ValueError(f'{name} must be finite and >= 0, got '
+                                 f'{getattr(self, name)!r}')
+        if isinstance(self.max_substeps, bool) or not (
+                isinstance(self.max_substeps, int) and self.max_substeps >= 1):
             raise ValueError(
                 f'max_substeps must be an integer >= 1, got '
                 f'{self.max_substeps!r}')
@@ -79,6 +79,11 @@ class FeedbackConfig:
             raise ValueError(
                 f'max_torque {self.max_torque!r} exceeds the hard limit '
                 f'hard_max_torque {self.hard_max_torque!r}')
+
+
+def _is_number(value):
+    return (not isinstance(value, bool) and isinstance(value, (int, float))
+            and math.isfinite(value))
 
 
 @dataclass
@@ -199,9 +204,12 @@ class FeedbackLoop:
         # First-order low-pass: quantisation steps of the angle become a
         # bounded ripple instead of torque spikes.
         alpha = -math.expm1(-elapsed / self.config.rate_filter_time_constant)
-        self._derived_rate += alpha * (raw - self._derived_rate)
+        rate = self._derived_rate + alpha * (raw - self._derived_rate)
         limit = self.config.max_rate
-        self._derived_rate = max(-limit, min(limit, self._derived_rate))
+        # Flush the filter's geometric tail: a still wheel has zero rate,
+        # not 1e-300 rad/s.
+        self._derived_rate = 0.0 if abs(rate) < 1e-12 else max(
+            -limit, min(limit, rate))
         self._angle_anchor = (angle, now)
 
     def _fresh(self, name, now):
@@ -297,7 +305,7 @@ class FeedbackLoop:
         source, steer_rate, rate_time = self._select_rate(now)
         speed_state = self.inputs[SPEED]
         speed = speed_state.interval_value()
-        rate_input = {'topic': RATE, 'angle': ANGLE}.get(source, RATE)
+        rate_input = ANGLE if source == 'angle' else RATE
         stale = tuple(name for name in (rate_input, SPEED)
                       if not self._fresh(name, now))
         # Before the first message of a rate source and of the speed, the
@@ -323,7 +331,9 @@ class FeedbackLoop:
             elif self._fade > goal:
                 self._fade = max(goal, self._fade - step)
         target = clamped * self._fade
-        max_change = cfg.slew_rate * dt
+        # A rate limit, and a per-tick cap for a tick that comes late (a
+        # stalled process, a coarse /clock).
+        max_change = min(cfg.slew_rate * dt, cfg.max_step)
         torque = self._torque + max(-max_change,
                                     min(max_change, target - self._torque))
         # The target is within +-max_torque; a lowered max_torque is reached

@@ -130,6 +130,18 @@ class TireParameters:
             raise ValueError(
                 f'construction must be one of {sorted(_CONSTRUCTION_FACTOR)},'
                 f' got {self.construction!r}')
+        # Eqs 1-3 are empirical: outside a tire's range they give a patch
+        # longer than the tire or a deflection past its radius.
+        patch = contact_patch(self)
+        radius = 0.5 * self.diameter
+        if patch.deflection >= 0.5 * radius or patch.half_length >= radius:
+            raise ValueError(
+                f'vertical_load {self.vertical_load!r} N on this tire (width '
+                f'{self.width!r} m, diameter {self.diameter!r} m, pressure '
+                f'{self.pressure!r} Pa) gives a deflection of '
+                f'{patch.deflection:.3f} m and a half length of '
+                f'{patch.half_length:.3f} m: beyond eqs 1-3 (deflection must '
+                f'stay under half the radius)')
 
 
 @dataclass(frozen=True)
@@ -280,7 +292,7 @@ def advance_moment(moment, steer_rate, speed, dt, half_length, moment_limit,
         m = 0.0
     # loading, p = 1: roots of w m^2 + lam m - w = 0 are m_eq and -1/m_eq;
     # y = m - m_eq obeys dy/dt = -q y - w y^2, q = sqrt(lam^2 + 4 w^2).
-    q = math.sqrt(lam * lam + 4.0 * w * w)
+    q = math.hypot(lam, 2.0 * w)  # no underflow for a vanishing drive
     m_eq = 2.0 * w / (lam + q)  # stable equilibrium, |m_eq| < 1
     y = m - m_eq
     decay = math.exp(-q * dt)
@@ -309,16 +321,17 @@ class SteeringMomentModel:
         self.set_tire(tire if tire is not None else TireParameters())
 
     def set_tire(self, tire: TireParameters):
-        """Recompute a, b and M_f,lim; keep the twist within the new limit."""
+        """Recompute a, b and M_f,lim; keep the moment, within the limit."""
         if not isinstance(tire, TireParameters):
             raise TypeError('tire must be a TireParameters')
+        moment = self.moment if hasattr(self, '_tire') else 0.0
         self._tire = tire
         self._patch = contact_patch(tire)
         self._moment_limit = friction_moment_limit(tire)
-        # A lower limit (less friction, a stiffer tire) makes the contact
-        # patch slide at once: the twist is cut to the new limit.
-        twist_limit = self._moment_limit / tire.torsional_stiffness
-        self._twist = max(-twist_limit, min(twist_limit, self._twist))
+        # The moment carries over (a new stiffness does not step it); a lower
+        # limit makes the contact patch slide at once, to the new limit.
+        limit = self._moment_limit
+        self._twist = max(-limit, min(limit, moment)) / tire.torsional_stiffness
 
     @property
     def tire(self) -> TireParameters:
@@ -363,6 +376,10 @@ class SteeringMomentModel:
             raise ValueError(
                 'step needs finite steer_rate and speed and a finite dt >= 0,'
                 f' got steer_rate={steer_rate!r}, speed={speed!r}, dt={dt!r}')
+        if isinstance(substeps, bool) or not isinstance(substeps, int) \
+                or substeps < 1:
+            raise ValueError(f'substeps must be an integer >= 1, got '
+                             f'{substeps!r}')
         stiffness = self._tire.torsional_stiffness
         half_length, limit = self._patch.half_length, self._moment_limit
         moment = stiffness * self._twist
@@ -370,6 +387,9 @@ class SteeringMomentModel:
         for _ in range(substeps):
             moment = advance_moment(moment, steer_rate, speed, h,
                                     half_length, limit, stiffness)
+        if not math.isfinite(moment):  # inputs past float range
+            raise ValueError(f'step overflowed with steer_rate={steer_rate!r}'
+                             f', speed={speed!r}, dt={dt!r}; state kept')
         self._twist = moment / stiffness
         return moment
 
@@ -399,13 +419,12 @@ class WeightedJagtModel:
                 f'low_speed must be finite and positive, got {low_speed!r}')
         self.low_speed = low_speed
         self._jagt = SteeringMomentModel(tire)
+        self._speed = 0.0
 
     @property
     def moment(self) -> float:
         return self._jagt.moment * low_speed_weight(self._speed,
                                                     self.low_speed)
-
-    _speed = 0.0
 
     def reset(self):
         self._jagt.reset()

@@ -103,6 +103,10 @@ class SteerFeedbackNode(Node):
 
         self._stats = _LoopStats()
         self._source = None
+        # Wall time runs the loop on the steady clock: a system clock step
+        # (NTP) must not reset the tire.  Simulated time is the node's clock.
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._sim_time = self.get_parameter('use_sim_time').value
         self._timer = self.create_timer(1.0 / self._rate_hz, self._on_tick)
         # Diagnostics on the steady clock: they report even when a
         # simulated /clock stops.
@@ -132,6 +136,7 @@ class SteerFeedbackNode(Node):
     def _apply_parameters(self, parameters):
         # Runs in the executor thread between ticks: a change is whole
         # at the next step boundary.
+        self._sim_time = self.get_parameter('use_sim_time').value
         tire, config, rate_hz = settings_from(self._values())
         if tire != self.loop.model.tire:
             self.loop.set_tire(tire)
@@ -148,7 +153,8 @@ class SteerFeedbackNode(Node):
 
     # -- inputs and services ---------------------------------------------
     def _now(self):
-        return self.get_clock().now().nanoseconds * 1e-9
+        clock = self.get_clock() if self._sim_time else self._steady
+        return clock.now().nanoseconds * 1e-9
 
     def _input_callback(self, key, topic, handler):
         logger = self.get_logger()
@@ -184,7 +190,8 @@ class SteerFeedbackNode(Node):
         self._torque_pub.publish(self._torque_msg)
         self._moment_msg.data = result.moment
         self._moment_pub.publish(self._moment_msg)
-        self._stats.add(start, time.perf_counter(), 1.0 / self._rate_hz)
+        self._stats.add(start, time.perf_counter(), 1.0 / self._rate_hz,
+                        self._sim_time)
         if result.rate_source != self._source:
             self._source = result.rate_source
             self.get_logger().info(f'steer rate source: {self._source}')
@@ -205,12 +212,9 @@ class SteerFeedbackNode(Node):
 
         inputs = _status('steer_feedback: inputs')
         rejected_total = 0
-        never = []
         for key, topic in INPUT_TOPICS.items():
             state = loop.inputs[key]
             age = 'never' if state.time is None else f'{now - state.time:.3f}'
-            if state.time is None:
-                never.append(topic)
             rejected = sum(state.rejected.values())
             rejected_total += rejected
             _kv(inputs, f'{topic} age [s]', age)
@@ -221,8 +225,11 @@ class SteerFeedbackNode(Node):
         _kv(inputs, 'steer rate source', result.rate_source)
         new_rejections = rejected_total - self._stats.reported_rejections
         self._stats.reported_rejections = rejected_total
-        if result.stale and len(never) == len(INPUT_TOPICS):
-            _level(inputs, DiagnosticStatus.WARN, 'waiting for inputs')
+        waiting = [INPUT_TOPICS[name] for name in result.stale
+                   if loop.inputs[name].time is None]
+        if waiting:
+            _level(inputs, DiagnosticStatus.WARN, 'waiting for the first '
+                   'message on ' + ', '.join(waiting) + '; output zero')
         elif result.stale:
             _level(inputs, DiagnosticStatus.ERROR,
                    'stale: ' + ', '.join(result.stale) + '; output faded')
@@ -244,8 +251,14 @@ class SteerFeedbackNode(Node):
         ratio = stats.rate / self._rate_hz
         if stats.ticks == 0:
             _level(timing, DiagnosticStatus.WARN,
-                   'no ticks (is /clock running?)' if self.get_parameter(
-                       'use_sim_time').value else 'no ticks')
+                   'no ticks (is /clock running?)' if self._sim_time
+                   else 'no ticks')
+        elif self._sim_time:
+            # Ticks follow /clock, not the wall: only the work is judged.
+            _level(timing, DiagnosticStatus.WARN if stats.overruns
+                   else DiagnosticStatus.OK,
+                   f'simulated time: {stats.ticks} ticks on /clock, '
+                   f'{stats.overruns} took longer than a period')
         elif ratio < 0.5:
             _level(timing, DiagnosticStatus.ERROR,
                    f'loop at {ratio:.0%} of its rate')
@@ -264,7 +277,10 @@ class SteerFeedbackNode(Node):
         _kv(output, 'saturated', result.saturated)
         _kv(output, 'max torque [N m]', f'{cfg.max_torque:g}')
         _kv(output, 'hard max torque [N m]', f'{cfg.hard_max_torque:g}')
-        if not loop.enabled:
+        if waiting:
+            _level(output, DiagnosticStatus.WARN, 'zero until the inputs '
+                   'arrive')
+        elif not loop.enabled:
             _level(output, DiagnosticStatus.WARN, 'disabled by ~/enable')
         elif result.fade < 1.0:
             _level(output, DiagnosticStatus.WARN, 'fading')
@@ -303,17 +319,19 @@ class _LoopStats:
         self._overruns = 0
         self._previous = None
 
-    def add(self, start, end, period):
+    def add(self, start, end, period, sim_time):
         self._ticks += 1
         work = end - start
         if work > self._work_max:
             self._work_max = work
+        late = False
         if self._previous is not None:
             interval = start - self._previous
             if interval > self._interval_max:
                 self._interval_max = interval
-            if interval > 1.5 * period or work > period:
-                self._overruns += 1
+            late = interval > 1.5 * period and not sim_time
+        if late or work > period:
+            self._overruns += 1
         self._previous = start
 
     def take(self):

@@ -115,6 +115,10 @@ PARAMETERS = {
     'output.slew_rate': Spec(
         'config', 'slew_rate', _CFG.slew_rate, 'N m/s', 0.001, 1.0e6,
         'largest rate of change of the published torque'),
+    'output.max_step': Spec(
+        'config', 'max_step', _CFG.max_step, 'N m', 0.001, 1000.0,
+        'largest change of the published torque in one tick, however long '
+        'the tick (after a stall, on a coarse /clock)'),
     'output.fade_time': Spec(
         'config', 'fade_time', _CFG.fade_time, 's', 0.001, 60.0,
         'time to fade the output fully out or in (stale input, ~/enable)'),

@@ -81,14 +81,17 @@ def test_gain_clamp_and_both_signs():
     assert max(abs(r.torque) for r in results) <= 5.0
 
 
-@pytest.mark.parametrize('value', [float('nan'), float('inf'),
-                                   -float('inf'), 11.0, -11.0, True, 'x'])
-def test_rejected_rate_is_counted_and_never_reaches_the_model(value):
+@pytest.mark.parametrize('value, why', [
+    (float('nan'), 'not finite'), (float('inf'), 'not finite'),
+    (-float('inf'), 'not finite'), (11.0, 'out of range'),
+    (-11.0, 'out of range'), (True, 'not a number'), ('x', 'not a number')])
+def test_rejected_rate_is_counted_and_never_reaches_the_model(value, why):
     loop = FeedbackLoop(config=unlimited())
     run(loop, 0.1, rate=1 * DEG)
     good = loop.inputs['rate'].value
     reason = loop.on_rate(value, 0.1)
-    assert reason in ('not finite', 'out of range', 'not a number')
+    assert reason == why
+    assert loop.inputs['rate'].rejected == {why: 1}
     assert loop.inputs['rate'].value == good
     assert sum(loop.inputs['rate'].rejected.values()) == 1
     result = loop.tick(0.1)
@@ -306,6 +309,11 @@ event = st.one_of(
         st.floats(min_value=0.0, max_value=0.002),
         st.just(0.0))),
     st.tuples(st.sampled_from(['reset', 'disable', 'enable']), st.none()),
+    st.tuples(st.just('tire'), st.fixed_dictionaries({
+        'friction_coefficient': st.floats(0.05, 2.0),
+        'torsional_stiffness': st.floats(10.0, 1e6),
+        'vertical_load': st.floats(100.0, 8000.0)})),
+    st.tuples(st.just('gain'), st.floats(0.0, 5.0)),
 )
 
 
@@ -327,6 +335,10 @@ def test_invariants_hold_for_any_input_and_timing(events):
             assert abs(result.torque - previous) <= \
                 cfg.slew_rate * max(value, 0.0) + 1e-9
             previous = result.torque
+        elif kind == 'tire':
+            loop.set_tire(TireParameters(**value))
+        elif kind == 'gain':
+            loop.update_config(gain=value)
         elif kind == 'reset':
             loop.request_reset()
         elif kind in ('disable', 'enable'):
@@ -399,3 +411,66 @@ def test_a_burst_of_input_keeps_no_memory():
     assert loop.inputs['rate'].accepted > 100_000
     # 400 000 calls; one stored float each would be over 12 MB
     assert grown < 64_000, grown
+
+
+def test_angle_held_still_for_long_at_standstill_is_safe():
+    # The derived rate's filter tail once reached 1e-164 rad/s after ~8 s
+    # and divided by zero in the model; it is flushed to zero now.
+    loop = FeedbackLoop()
+    run(loop, 0.5, angle=lambda t: 5 * DEG * t)
+    results = run(loop, 10.0, angle=2.5 * DEG, start=0.5)
+    assert results[-1].steer_rate == 0.0
+    assert all(math.isfinite(r.torque) for r in results)
+    # the filter's tail loads a little more, then the moment holds
+    assert results[-1].moment == results[-5000].moment
+    assert -LIMIT < results[-1].moment < -0.9 * LIMIT
+
+
+def test_angle_derived_rate_lags_by_its_filter_time_constant():
+    # Stated in the README: angle only, the 20 ms filter makes the model
+    # see the angle about 20 ms late; at standstill with the Fig. 7 input
+    # (5 deg/s) that is K * 0.02 s * 5 deg/s = 5.2 N m, 7.6 % of M_f,lim,
+    # against 0.2 % from the rate topic.
+    from scipy import integrate
+    from steer_feedback.model import moment_rate
+    model = SteeringMomentModel()
+    a, k = model.patch.half_length, model.tire.torsional_stiffness
+    amplitude = 5 * DEG
+
+    def rate(t):
+        return amplitude * math.sin(math.pi * t)
+
+    def angle(t):
+        return amplitude * (1 - math.cos(math.pi * t)) / math.pi
+    reference = integrate.solve_ivp(
+        lambda t, y: [moment_rate(y[0], rate(t), 0.0, a, LIMIT, k)],
+        (0.0, 4.0), [0.0], method='Radau', rtol=1e-10, atol=1e-9,
+        dense_output=True, max_step=0.002)
+    errors = {}
+    for source in ('topic', 'angle'):
+        loop = FeedbackLoop(config=unlimited(rate_source=source))
+        results = run(loop, 4.0, rate=rate, angle=angle)
+        errors[source] = max(abs(r.moment - reference.sol(i * PERIOD)[0])
+                             for i, r in enumerate(results)) / LIMIT
+    assert errors['topic'] < 0.005
+    assert 0.05 < errors['angle'] < 0.09
+
+
+def test_a_late_tick_moves_the_torque_at_most_max_step():
+    cfg = FeedbackConfig(gain=1.0, max_torque=10.0, slew_rate=200.0,
+                         max_step=1.0)
+    loop = FeedbackLoop(config=cfg)
+    run(loop, 1.0, rate=5 * DEG)
+    assert loop.last.torque == pytest.approx(-10.0)
+    loop.request_reset()
+    # a 0.5 s stall: the slew rate alone would allow 100 N m
+    loop.on_rate(0.0, 1.499)
+    loop.on_speed(0.0, 1.499)
+    assert loop.tick(1.5).torque == pytest.approx(-9.0)
+
+
+@pytest.mark.parametrize('field', ['integration_step', 'max_substeps',
+                                   'slew_rate', 'gain', 'max_step'])
+def test_config_refuses_booleans(field):
+    with pytest.raises(ValueError, match=field):
+        FeedbackConfig(**{field: True})

@@ -313,3 +313,47 @@ def test_decay_rate_5a_over_6_follows_from_eqs_9_to_17():
     assert slope == pytest.approx(-mu * load / 2, rel=1e-4)  # eq 16
     assert slope / remaining(0.0) == pytest.approx(-1 / (5 * a / 6),
                                                    rel=1e-4)  # eq 17
+
+
+@pytest.mark.parametrize('rate', [1e-200, -1e-200, 5e-324, -5e-324, 1e-12])
+def test_vanishing_steer_rate_after_loading_is_safe(rate):
+    # A filter's tail can hand the model rates of 1e-300 rad/s; the Riccati
+    # branch must not divide by an underflowed root.
+    model = SteeringMomentModel()
+    model.step(5 * DEG, 0.0, 1.0)
+    loaded = model.moment
+    for _ in range(3):
+        assert abs(model.step(rate, 0.0, 0.001) - loaded) < 1e-6
+
+
+def test_step_keeps_the_state_when_inputs_overflow_or_substeps_are_bad():
+    model = SteeringMomentModel()
+    model.step(0.1, 0.0, 0.1)
+    before = model.twist
+    with pytest.raises(ValueError, match='overflow'):
+        model.step(1e306, 0.0, 1e-3)
+    for substeps in (0, -1, 1.5, True):
+        with pytest.raises(ValueError, match='substeps'):
+            model.step(0.1, 0.0, 0.1, substeps)
+    assert model.twist == before
+    # ten exact sub-steps of held inputs are one exact step
+    assert model.step(0.1, 1.0, 0.1, 10) == pytest.approx(advance_moment(
+        before * K, 0.1, 1.0, 0.1, PATCH.half_length, LIMIT, K), rel=1e-12)
+
+
+def test_stiffness_change_keeps_the_moment():
+    model = SteeringMomentModel()
+    model.step(5 * DEG, 0.0, 0.2)
+    moment = model.moment
+    model.set_tire(TireParameters(torsional_stiffness=6000.0))
+    assert model.moment == pytest.approx(moment, rel=1e-12)
+    assert model.twist == pytest.approx(moment / 6000.0)
+
+
+@pytest.mark.parametrize('changes', [
+    {'vertical_load': 1e5}, {'vertical_load': 40000.0},
+    {'pressure': 1e4, 'vertical_load': 20000.0},
+])
+def test_loads_beyond_the_empirical_formulas_are_refused(changes):
+    with pytest.raises(ValueError, match='vertical_load'):
+        TireParameters(**changes)

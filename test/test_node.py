@@ -335,19 +335,19 @@ def test_bad_input_is_rejected_and_stale_input_fades(context, live_node):
 
 def test_burst_of_messages_does_not_stall_the_timer(context, live_node):
     node, peer = live_node
+    accepted_before = node.loop.inputs['rate'].accepted
     ticks_before = node.loop.ticks
     start = time.monotonic()
     for i in range(5000):
         peer.send(rate=0.01 * (i % 7), speed=1.0)
     burst = time.monotonic() - start
-    time.sleep(0.2)
-    elapsed = time.monotonic() - start
     ticks = node.loop.ticks - ticks_before
-    # The timer kept running through the burst, which this same process
-    # sends; a quarter of its rate is the bar on a shared 2-core machine:
-    # a stall would give none.
-    assert ticks >= 0.25 * 500 * elapsed, (ticks, elapsed, burst)
-    assert node.loop.inputs['rate'].accepted > 0
+    # Ticks counted during the burst only (which this same process sends):
+    # a quarter of the rate is the bar on a shared 2-core machine; a stall
+    # gives none.
+    assert burst > 0.05
+    assert ticks >= 0.25 * 500 * burst, (ticks, burst)
+    assert node.loop.inputs['rate'].accepted > accepted_before
 
 
 def test_rejections_are_logged_at_a_throttled_rate(context):
@@ -407,9 +407,22 @@ def test_diagnostics_report_inputs_loop_output_and_model(context,
     assert inputs.level == DiagnosticStatus.WARN
     assert int(values['steer_feedback: inputs'][
         'steering/rate rejected: not finite']) > 0
-    assert float(values['steer_feedback: loop']['rate target [Hz]']) == 500
-    assert statuses['steer_feedback: loop'].level in (
-        DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR)
+    loop = values['steer_feedback: loop']
+    assert float(loop['rate target [Hz]']) == 500
+    # The level follows the stated rule from the figures it reports.
+    ratio = float(loop['rate achieved [Hz]']) / 500
+    overran = int(loop['ticks overran'])
+    expected = (DiagnosticStatus.ERROR if ratio < 0.5 else
+                DiagnosticStatus.WARN if ratio < 0.9 or overran else
+                DiagnosticStatus.OK)
+    assert statuses['steer_feedback: loop'].level == expected
+    assert 0.0 < ratio < 1.2
+
+
+def test_wall_time_loop_runs_on_the_steady_clock(context, live_node):
+    # A step of the system clock (NTP) must not look like a clock reset.
+    node, _ = live_node
+    assert abs(node._now() - time.monotonic()) < 0.5
 
 
 def test_descriptors_carry_units_and_ranges(context, live_node):

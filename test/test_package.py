@@ -4,10 +4,12 @@
 """The ROS package: colcon build layout, package.xml, and the linters."""
 
 import os
+import select
 import shutil
 import signal
 import subprocess
 import sys
+import time
 import xml.etree.ElementTree as ElementTree
 
 from ament_flake8.main import main_with_errors
@@ -89,9 +91,12 @@ def test_installed_node_starts_as_ros2_run_would(workspace):
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     lines = []
     try:
-        for line in process.stdout:
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline:
+            ready, _, _ = select.select([process.stdout], [], [], 1.0)
+            line = process.stdout.readline() if ready else ''
             lines.append(line)
-            if 'M_f,lim' in line:
+            if 'M_f,lim' in line or process.poll() is not None:
                 break
         process.send_signal(signal.SIGINT)
         rest, _ = process.communicate(timeout=20)
