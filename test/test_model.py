@@ -308,6 +308,15 @@ def test_decay_rate_5a_over_6_follows_from_eqs_9_to_17():
                                 epsabs=1e-13)[0]
         return top + bottom
     assert remaining(0.0) == pytest.approx(5 * a * mu * load / 12)  # eq 10
+    scale = 5 * mu * load / (8 * a ** 5)
+    for s in (0.001, 0.01, 0.03, 0.06):
+        r = a - s
+        eq12 = scale * (a ** 4 * r ** 2 / 2 - r ** 6 / 6 - 4 * r ** 5 * s / 5
+                        + s ** 6 / 30 - 3 * r ** 4 * s ** 2 / 2
+                        - 4 * r ** 3 * s ** 3 / 3 - r ** 2 * s ** 4 / 2
+                        - a ** 4 * s ** 2 / 2)
+        eq14 = scale * (a ** 6 / 3 - a ** 4 * s ** 2 / 2 + s ** 6 / 6)
+        assert remaining(s) == pytest.approx(eq12 + eq14, rel=1e-9)
     h = 1e-6
     slope = (remaining(h) - remaining(0.0)) / h
     assert slope == pytest.approx(-mu * load / 2, rel=1e-4)  # eq 16
