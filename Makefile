@@ -47,7 +47,7 @@ figures: venv
 
 # Benchmarks of issue 5, not tests (docs/performance.md): loop timing,
 # latency, replay speed, accuracy; a few minutes.  BENCH_ARGS='--quick'
-# for a smoke run; 'bench/profile.py' for the profiler evidence.
+# for a smoke run; 'bench/profiling.py' for the profiler evidence.
 BENCH_ARGS ?=
 bench: venv $(VENV)/.bench-installed
 	ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST $(PY) bench/run.py $(BENCH_ARGS)

@@ -123,6 +123,28 @@ def machine():
     }
 
 
+def tick_path_functions(with_node=False):
+    """Return the functions of the per-tick path, for line_profiler."""
+    from steer_feedback import feedback, model
+    loop = feedback.FeedbackLoop
+    functions = [loop.tick, loop._integrate, loop._select_rate, loop._fresh, loop._accept,
+                 loop._derive_rate, model.SteeringMomentModel.step, model.advance_moment]
+    if with_node:
+        from steer_feedback import node
+        functions += [node.SteerFeedbackNode._on_tick, node.SteerFeedbackNode._now,
+                      node._LoopStats.add]
+    return functions
+
+
+def line_profiler(functions):
+    """Return a LineProfiler (bench/requirements.txt) watching functions."""
+    from line_profiler import LineProfiler
+    profiler = LineProfiler()
+    for function in functions:
+        profiler.add_function(function)
+    return profiler
+
+
 def write_json(path, data):
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with open(path, 'w', encoding='utf-8') as stream:

@@ -37,7 +37,8 @@ def _intervals(times):
     return [b - a for a, b in zip(times, times[1:])]
 
 
-def _run_once(executor, rate_hz, warmup, duration, workdir, tag, env=None, poll=False):
+def _run_once(executor, rate_hz, warmup, duration, workdir, tag, env=None, poll=False,
+              prefix=()):
     node_out = os.path.join(workdir, f'node-{tag}.json')
     driver_out = os.path.join(workdir, f'driver-{tag}.json')
     log = open(os.path.join(workdir, f'loop-{tag}.log'), 'w', encoding='utf-8')
@@ -45,10 +46,10 @@ def _run_once(executor, rate_hz, warmup, duration, workdir, tag, env=None, poll=
         'rosprocs.py', 'driver', '--executor', DRIVER_EXECUTOR,
         '--duration', warmup + duration + 3.0, '--out', driver_out),
         stdout=log, stderr=subprocess.STDOUT)
-    node = subprocess.Popen(benchlib.child_command(
+    node = subprocess.Popen([*prefix, *benchlib.child_command(
         'rosprocs.py', 'node', '--executor', executor, '--rate', rate_hz,
         '--warmup', warmup, '--duration', duration, '--out', node_out,
-        *(['--poll'] if poll else [])),
+        *(['--poll'] if poll else []))],
         stdout=log, stderr=subprocess.STDOUT, env=dict(os.environ, **(env or {})))
     limit = warmup + duration + 30.0
     try:
@@ -102,26 +103,43 @@ NESTED = tuple((group, key) for group in (
     'interval_ms', 'received_interval_ms', 'work_us', 'loop_tick_us', 'torque_publish_us',
     'moment_publish_us') for key in ('median', 'p99', 'max'))
 
-# (label, executor, timer rate, extra environment of the node process)
+# (label, executor, timer rate, extra environment, command prefix)
+FIFO = ('chrt', '--fifo', '50')
 CONFIGURATIONS = (
-    ('single', 'single', 1000.0, {}),
-    ('events', 'events', 1000.0, {}),
-    ('multi', 'multi', 1000.0, {}),
-    ('single', 'single', 2000.0, {}),
-    ('events', 'events', 2000.0, {}),
-    ('multi', 'multi', 2000.0, {}),
+    ('single', 'single', 1000.0, {}, ()),
+    ('events', 'events', 1000.0, {}, ()),
+    ('multi', 'multi', 1000.0, {}, ()),
+    ('single', 'single', 2000.0, {}, ()),
+    ('events', 'events', 2000.0, {}, ()),
+    # What would move the figures without a code change: the node at a
+    # real-time priority (SCHED_FIFO 50, as root), and rmw_fastrtps
+    # publishing from its own thread instead of the callback's.
+    ('single, SCHED_FIFO', 'single', 1000.0, {}, FIFO),
+    ('events, SCHED_FIFO', 'events', 1000.0, {}, FIFO),
+    ('events, async publish', 'events', 1000.0,
+     {'RMW_FASTRTPS_PUBLICATION_MODE': 'ASYNCHRONOUS'}, ()),
 )
+
+
+def _can_run(prefix):
+    if not prefix:
+        return True
+    try:
+        return subprocess.run([*prefix, 'true'], capture_output=True).returncode == 0
+    except OSError:
+        return False
 
 
 def run(configurations=CONFIGURATIONS, repeats=3, warmup=1.5, duration=4.0, log=print):
     """Every configuration once per repeat; min/median/max per figure."""
-    runs = [(c, []) for c in configurations]
+    skipped = [c[0] for c in configurations if not _can_run(c[4])]
+    runs = [(c, []) for c in configurations if c[0] not in skipped]
     with tempfile.TemporaryDirectory(prefix='bench-loop-') as workdir:
         for repeat in range(repeats):
-            for (label, executor, rate_hz, env), found in runs:
-                tag = f'{label}-{rate_hz:g}-{repeat}'
+            for (label, executor, rate_hz, env, prefix), found in runs:
+                tag = f'{label.replace(",", "").replace(" ", "-")}-{rate_hz:g}-{repeat}'
                 node, driver = _run_once(executor, rate_hz, warmup, duration,
-                                         workdir, tag, env)
+                                         workdir, tag, env, prefix=prefix)
                 figures = summarize(node, driver)
                 found.append(figures)
                 log(f'  loop {tag}: {figures["achieved_hz"]:.0f} Hz, interval p99 '
@@ -131,16 +149,17 @@ def run(configurations=CONFIGURATIONS, repeats=3, warmup=1.5, duration=4.0, log=
                     f'{figures["loop_tick_us"]["median"]:.1f} us), cpu '
                     f'{figures["cpu_share"]:.0%}')
     results = []
-    for (label, executor, rate_hz, env), found in runs:
+    for (label, executor, rate_hz, env, prefix), found in runs:
         entry = {'label': label, 'executor': executor, 'target_hz': rate_hz, 'env': env,
-                 'repeats': len(found)}
+                 'prefix': ' '.join(prefix), 'repeats': len(found)}
         for name in FIGURES:
             entry[name] = spread([f[name] for f in found])
         for group, key in NESTED:
             entry[f'{group}.{key}'] = spread([f[group][key] for f in found])
         entry['model_running'] = all(f['model_running'] for f in found)
         results.append(entry)
-    return {'configurations': results, 'driver_executor': DRIVER_EXECUTOR,
+    return {'configurations': results, 'skipped': skipped,
+            'driver_executor': DRIVER_EXECUTOR,
             'warmup_s': warmup, 'window_s': duration,
             'inputs': 'steering/rate at 1 kHz (5 sin(pi t) deg/s), wheel/speed at 100 Hz '
                       '(10 km/h)'}

@@ -69,7 +69,8 @@ def _yes(flag):
 
 
 def model_section(model):
-    rows = [[name, mmm(figure)] for name, figure in model['substep_ns'].items()]
+    names = sorted(model['substep_ns'], key=lambda name: name.startswith('euler'))
+    rows = [[f'sub-step, {name}', mmm(model['substep_ns'][name])] for name in names]
     tick = model['tick_ns']
     rows += [
         ['FeedbackLoop.tick, 1 kHz, 1 sub-step (hot)', mmm(tick['tick'])],
@@ -109,9 +110,11 @@ def loop_section(loop):
                    'callback share [%]', 'FeedbackLoop.tick median [us]',
                    'FeedbackLoop.tick share [%]', 'torque publish median [us]',
                    'moment publish median [us]'], rows)
+    skipped = (f' Not run here (no permission): {", ".join(loop["skipped"])}.'
+               if loop.get('skipped') else '')
     return (f'### Loop timing\n\n{loop["inputs"]}; driver on the '
             f'{loop["driver_executor"]} executor; {loop["window_s"]:g} s window after '
-            f'{loop["warmup_s"]:g} s warm-up.\n\n' + timing
+            f'{loop["warmup_s"]:g} s warm-up.{skipped}\n\n' + timing
             + '\n\nWork inside the timer callback (live node, timed from the inside):\n\n'
             + work)
 
@@ -239,7 +242,13 @@ def markdown(results):
                          ('latency', latency_section), ('replay', replay_section),
                          ('accuracy', accuracy_section)):
         if results.get(key):
-            parts.append(section(results[key]))
+            text = section(results[key])
+            load = results[key].get('load_average')
+            if load:
+                head, _, rest = text.partition('\n')
+                text = (f'{head}\n\nLoad average {load["start"]:.2f} before, '
+                        f'{load["end"]:.2f} after.\n{rest}')
+            parts.append(text)
     return '\n\n'.join(parts) + '\n'
 
 

@@ -36,7 +36,7 @@ import signal
 import sys
 import time
 
-import benchlib  # noqa: F401  (DDS environment, before rclpy)
+import benchlib  # DDS environment, before rclpy
 import rclpy
 from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
@@ -161,15 +161,7 @@ def run_node(args):
 
 def _line_profiler():
     """line_profiler on the node's per-tick path (adds ~0.1 us a line)."""
-    from line_profiler import LineProfiler
-    from steer_feedback import feedback, model, node
-    profiler = LineProfiler()
-    for function in (node.SteerFeedbackNode._on_tick, node.SteerFeedbackNode._now,
-                     node._LoopStats.add, feedback.FeedbackLoop.tick,
-                     feedback.FeedbackLoop._integrate, feedback.FeedbackLoop._select_rate,
-                     feedback.FeedbackLoop._accept, model.advance_moment):
-        profiler.add_function(function)
-    return profiler
+    return benchlib.line_profiler(benchlib.tick_path_functions(with_node=True))
 
 
 def run_relay(args):

@@ -49,7 +49,7 @@ def run_sections(sections, repeats, quick):
     window = 2.0 if quick else 4.0
     probes = 60 if quick else 150
     for name in sections:
-        began = time.perf_counter()
+        began, load = time.perf_counter(), os.getloadavg()[0]
         _log(f'{name} ...')
         if name == 'model':
             results[name] = model_cost.run(log=_log)
@@ -61,7 +61,9 @@ def run_sections(sections, repeats, quick):
             results[name] = replay_speed.run(repeats=repeats, log=_log)
         elif name == 'accuracy':
             results[name] = accuracy.run(log=_log)
-        _log(f'{name}: {time.perf_counter() - began:.0f} s')
+        results[name]['load_average'] = {'start': load, 'end': os.getloadavg()[0]}
+        _log(f'{name}: {time.perf_counter() - began:.0f} s, load average {load:.2f} '
+             f'-> {os.getloadavg()[0]:.2f}')
     return results
 
 
