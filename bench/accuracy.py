@@ -24,7 +24,9 @@ with it) and explicit Euler (model.euler_step), the naive baseline.  Both
 sample the inputs at the start of each step and hold them over it (a
 zero-order hold, as the node holds its latest message), so their error
 includes the hold's.  A third exact-flow column samples at mid-step: not
-what the node does, it shows how much of the error is the hold's.
+what the node does, it shows how much of the error is the hold's.  A
+fourth runs FeedbackLoop at 10 ms ticks fed at 1 kHz: the node then
+integrates each tick with the mean of the inputs that came during it.
 """
 
 import math
@@ -103,16 +105,26 @@ def stepped(case, model, step, stepper, offset=0.0):
     return np.asarray(moments)
 
 
-def via_feedback_loop(case, step):
-    """Run the node's own path: FeedbackLoop ticking every step, inputs fed."""
+def via_feedback_loop(case, step, inputs_per_step=1):
+    """
+    Run the node's own path: FeedbackLoop ticking every step, inputs fed.
+
+    inputs_per_step 1: one sample at the start of each step (the hold).
+    More: samples at that many instants through the step, all fed before
+    the tick that ends it, which integrates with their mean, as the node
+    does when its inputs come faster than its timer.
+    """
     loop = FeedbackLoop(config=FeedbackConfig(integration_step=step))
     count = int(round(case.duration / step))
     t = np.arange(count + 1) * step
-    rates, speeds = case.rate(t).tolist(), case.speed(t).tolist()
+    fed = np.arange(count * inputs_per_step) * (step / inputs_per_step)
+    rates, speeds = case.rate(fed).tolist(), case.speed(fed).tolist()
+    fed = fed.tolist()
     moments = [loop.tick(0.0).moment]
     for k in range(count):
-        loop.on_rate(rates[k], t[k])
-        loop.on_speed(speeds[k], t[k])
+        for j in range(k * inputs_per_step, (k + 1) * inputs_per_step):
+            loop.on_rate(rates[j], fed[j])
+            loop.on_speed(speeds[j], fed[j])
         moments.append(loop.tick(t[k + 1]).moment)
     return np.asarray(moments)
 
@@ -142,6 +154,10 @@ def run(log=print):
             row[f'loop_vs_exact_{label}'] = _error(via_feedback_loop(case, step), exact,
                                                    limit)
             row[f'peak_moment_{label}'] = float(np.max(np.abs(ref)) / limit)
+            if step > 0.001:
+                # The node at this tick with 1 kHz inputs: interval means.
+                row[f'loop_1khz_inputs_{label}'] = _error(via_feedback_loop(
+                    case, step, int(round(step / 0.001))), ref, limit)
         log(f'  accuracy {name}: exact {row["exact_1ms"]:.2e} / {row["exact_10ms"]:.2e}, '
             f'euler {row["euler_1ms"]:.2e} / {row["euler_10ms"]:.2e} of M_f,lim '
             f'(1 ms / 10 ms)')

@@ -161,13 +161,15 @@ def accuracy_section(accuracy):
             r['case'], pct_value(r['peak_moment_1ms']), pct_value(r['exact_1ms']),
             pct_value(r['euler_1ms']), pct_value(r['exact_10ms']),
             pct_value(r['euler_10ms']), pct_value(r['exact_midpoint_10ms']),
+            pct_value(r.get('loop_1khz_inputs_10ms')),
             _fmt(max(r['loop_vs_exact_1ms'], r['loop_vs_exact_10ms']) * 100.0),
             _fmt(max(r['reference_spread_1ms'], r['reference_spread_10ms']) * 100.0)])
     return ('### Accuracy\n\nLargest |M - M_ref| over the run, % of M_f,lim = '
             f'{accuracy["moment_limit_nm"]:.2f} N m; inputs sampled at the start of each '
             'step and held (zero-order hold).  Deterministic: one run.\n\n' + _table(
                 ['scenario', 'peak |M_ref|', 'exact 1 ms', 'Euler 1 ms', 'exact 10 ms',
-                 'Euler 10 ms', 'exact 10 ms, mid-step inputs', 'FeedbackLoop vs exact',
+                 'Euler 10 ms', 'exact 10 ms, mid-step inputs',
+                 'FeedbackLoop 10 ms, 1 kHz inputs', 'FeedbackLoop vs exact',
                  'Radau vs LSODA'], rows))
 
 
