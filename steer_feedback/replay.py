@@ -387,9 +387,11 @@ class LiveReplay:
     """Publish inputs (and /clock) into a running node; record its outputs."""
 
     def __init__(self, contents, clock_hz=None, wait=10.0, tail=0.3,
-                 settle=0.5, ros_args=None, log=None):
+                 settle=0.5, ros_args=None, log=None, lockstep=False):
         self.contents = contents
         self.clock_hz = clock_hz
+        self.lockstep = lockstep and clock_hz is not None
+        self.lockstep_misses = 0  # clock messages the node did not answer
         self.wait = wait
         self.tail = tail
         self.settle = settle
@@ -398,8 +400,12 @@ class LiveReplay:
         self.outputs = {topic: ([], []) for topic in bag.OUTPUTS}
         self.late_max = 0.0  # s, worst lateness of a publication
         self.published = 0
+        self.heard = 0  # output messages received, before playback too
         self.last_published = None  # ns, stamp of the last input sent
+        self.sent = dict.fromkeys(bag.INPUTS, 0)
+        self.delivered = None  # {topic: messages the node took}, if known
         self.interrupted = False
+        self._counts = None  # (monotonic time, {topic: taken}) from the node
         self._clock = None  # ns, latest /clock published
         self._wall0 = None
         self._start = None
@@ -415,11 +421,27 @@ class LiveReplay:
         stamps, values = self.outputs[topic]
 
         def callback(msg):
+            self.heard += 1
             stamp = self._stamp()
             if stamp is not None:
                 stamps.append(stamp)
                 values.append(msg.data)
         return callback
+
+    def _on_diagnostics(self, msg):
+        # The node's 'inputs' status counts the messages it took of each
+        # input, accepted or rejected (README, Diagnostics).
+        for status in msg.status:
+            values = {kv.key: kv.value for kv in status.values}
+            counts = {}
+            for topic in bag.INPUTS:
+                try:
+                    counts[topic] = (int(values[f'{topic} accepted'])
+                                     + int(values[f'{topic} rejected']))
+                except (KeyError, ValueError):
+                    break
+            else:
+                self._counts = (time.monotonic(), counts)
 
     def run(self):
         """Play the bag once; return {topic: (stamps, values)} received."""
@@ -428,6 +450,7 @@ class LiveReplay:
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
         from rclpy.signals import SignalHandlerOptions
+        from diagnostic_msgs.msg import DiagnosticArray
         from rosgraph_msgs.msg import Clock
         from std_msgs.msg import Float64
 
@@ -449,6 +472,8 @@ class LiveReplay:
                 for t in bag.OUTPUTS}
             clock_pub = (node.create_publisher(Clock, '/clock', 10)
                          if self.clock_hz is not None else None)
+            node.create_subscription(DiagnosticArray, '/diagnostics',
+                                     self._on_diagnostics, 10)
             executor = SingleThreadedExecutor()
             executor.add_node(node)
             spinning.append(True)
@@ -503,6 +528,15 @@ class LiveReplay:
                     '-m steer_feedback.node --ros-args --params-file '
                     'config/steer_feedback.yaml')
             time.sleep(0.05)
+        crowded = [f'{s.get_publisher_count()} publishers of '
+                   f'{node.resolve_topic_name(t)}'
+                   for t, s in subscriptions.items()
+                   if s.get_publisher_count() > 1]
+        if crowded:
+            raise LiveError(
+                f'{"; ".join(crowded)}: the recording would mix two nodes. '
+                'Give this replay its own ROS_DOMAIN_ID, or the node a '
+                'namespace (and the replay --ros-args -r __ns:=/NS)')
         if clock_pub is None and node.count_subscribers('/clock') > 0:
             self.log('replay: warning: something subscribes to /clock; a '
                      'node with use_sim_time only ticks with --clock')
@@ -519,16 +553,37 @@ class LiveReplay:
             values = np.concatenate([values, np.zeros(len(clocks))])
             order = np.lexsort((kinds, stamps))  # inputs before the clock
             stamps, kinds, values = stamps[order], kinds[order], values[order]
-        # Settle: DDS matching is not symmetric at once; the clock sits at
-        # the bag's start meanwhile, as ros2 bag play's does.
-        settle_end = time.monotonic() + self.settle
-        while time.monotonic() < settle_end and not self.interrupted:
+        # Handshake, then settle.  A node that is matched but not spinning
+        # yet (still starting up) would keep only the last 10 messages of
+        # each input: wait until its outputs reach us, which it publishes
+        # only from its timer (with --clock, in answer to our clock).  Then
+        # settle, as DDS matching is not symmetric at once.  The clock sits
+        # at the bag's start meanwhile, as ros2 bag play's does.
+        deadline = time.monotonic() + self.wait
+        settle_end = None
+        while not self.interrupted:
+            now = time.monotonic()
+            if settle_end is None and self.heard:
+                settle_end = now + self.settle
+            # ...and until the node's diagnostics have said how many inputs
+            # it has taken so far (about 1 Hz), to count what it takes of
+            # ours.  A node without them is replayed all the same.
+            if settle_end is not None and now >= settle_end and (
+                    self._counts is not None or now >= settle_end + 1.5):
+                break
+            if settle_end is None and now > deadline:
+                raise LiveError(
+                    f'the node publishes no output within {self.wait:g} s'
+                    + (' of /clock messages' if clock_pub is not None
+                       else '') + ': is it running (and not paused)?')
             if clock_pub is not None:
                 self._publish_clock(clock_pub, clock_msg, start)
                 time.sleep(1.0 / self.clock_hz)
             else:
                 time.sleep(0.02)
+        before = self._counts
         topic_pubs = [publishers.get(t) for t in bag.INPUTS]
+        sent = [0, 0, 0]
         msg = float64()
         late_max = 0.0
         perf, sleep = time.perf_counter, time.sleep
@@ -545,16 +600,50 @@ class LiveReplay:
                 self._last_stamp = stamp
                 break
             if kind == 3:
+                heard, moved = self.heard, stamp != self._clock
+                if self.lockstep and moved:
+                    # Give the node a moment to take the interval's inputs:
+                    # rclpy runs a due timer before queued messages.
+                    sleep(0.001)
+                    wall0 += 0.001
                 self._publish_clock(clock_pub, clock_msg, stamp)
+                if self.lockstep and moved:  # the clock moved: a tick
+                    wall0 += self._await_tick(heard)
             else:
                 msg.data = value
                 topic_pubs[kind].publish(msg)
-                self.published += 1
+                sent[kind] += 1
                 self.last_published = stamp
         self.late_max = late_max
+        self.sent = dict(zip(bag.INPUTS, sent))
+        self.published = sum(sent)
         tail_end = time.monotonic() + self.tail
         while time.monotonic() < tail_end and not self.interrupted:
             time.sleep(0.01)
+        self._count_delivered(before, tail_end)
+
+    def _count_delivered(self, before, after, timeout=1.5):
+        """Set self.delivered from the node's diagnostics, if it has them."""
+        if before is None or self.interrupted:
+            return
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and not self.interrupted:
+            counts = self._counts
+            if counts[0] > after:
+                self.delivered = {t: counts[1][t] - before[1][t]
+                                  for t in bag.INPUTS}
+                return
+            time.sleep(0.02)
+
+    def _await_tick(self, heard, timeout=0.5):
+        """Wait for both outputs of the node's tick; return the wait [s]."""
+        began = time.perf_counter()
+        while (self.heard < heard + 2 and not self.interrupted
+               and time.perf_counter() - began < timeout):
+            time.sleep(0.0002)
+        if self.heard < heard + 2:
+            self.lockstep_misses += 1
+        return time.perf_counter() - began
 
     def _publish_clock(self, clock_pub, clock_msg, stamp):
         self._clock = stamp
@@ -617,6 +706,11 @@ def _parser():
     live.add_argument('--clock-hz', type=float, default=40.0, metavar='HZ',
                       help='/clock rate with --clock (default: %(default)g, '
                       'as ros2 bag play --clock)')
+    live.add_argument('--lockstep', action='store_true',
+                      help='with --clock: after each /clock message, wait '
+                      'for the tick of the node (deterministic '
+                      'on a loaded machine; for a node whose loop.rate_hz is '
+                      'at least --clock-hz)')
     live.add_argument('--wait', type=float, default=10.0, metavar='S',
                       help='how long to wait for the node (default: '
                       '%(default)g s)')
@@ -762,21 +856,42 @@ def _live(parser, args, ros_args):
                            'or pass --force')
     contents = read_inputs(args.input, topic_map)
     _report_inputs(contents)
+    if args.lockstep and not args.clock:
+        parser.error('--lockstep needs --clock')
     live = LiveReplay(contents, args.clock_hz if args.clock else None,
-                      wait=args.wait, tail=args.tail, ros_args=ros_args)
+                      wait=args.wait, tail=args.tail, ros_args=ros_args,
+                      lockstep=args.lockstep)
     received = live.run()
     counts = {t: len(received[t][0]) for t in bag.OUTPUTS}
+    lost = delivery_shortfall(live)
     _prepare_output(args.output, args.force)
     write_output(args.output, contents, received, storage=args.storage,
                  custom={'steer_feedback.replay': 'live',
                          'steer_feedback.clock_hz': (
-                             f'{args.clock_hz:g}' if args.clock else 'none')},
+                             f'{args.clock_hz:g}' if args.clock else 'none'),
+                         'steer_feedback.lockstep': str(args.lockstep),
+                         'steer_feedback.inputs_lost': (
+                             'unknown' if lost is None else str(sum(
+                                 lost.values())))},
                  until=_published_until(live))
     print(f'replay live: published {live.published} messages'
           f'{" and /clock at %g Hz" % args.clock_hz if args.clock else ""};'
           f' received {counts[bag.TORQUE_TOPIC]} torque and '
           f'{counts[bag.MOMENT_TOPIC]} moment messages; publishing was at '
           f'most {live.late_max * 1e3:.1f} ms late; wrote {args.output}')
+    if lost is None:
+        print('note: the node reported no input counts in /diagnostics: '
+              'messages lost in transit cannot be counted', file=sys.stderr)
+    elif any(lost.values()):
+        text = ', '.join(f'{n} of {live.sent[t]} {t}'
+                         for t, n in lost.items() if n)
+        print(f'warning: the node did not get {text} (lost in DDS or its '
+              'keep-last-10 queues on this machine): its output differs '
+              'from replay offline accordingly', file=sys.stderr)
+    if live.lockstep_misses:
+        print(f'replay: warning: --lockstep: the node did not answer '
+              f'{live.lockstep_misses} /clock messages within 0.5 s',
+              file=sys.stderr)
     if live.interrupted:
         print('replay: interrupted: OUTPUT holds what was recorded so far',
               file=sys.stderr)
@@ -784,6 +899,13 @@ def _live(parser, args, ros_args):
     if not any(counts.values()):
         raise LiveError('the node published no output during the replay')
     return 0
+
+
+def delivery_shortfall(live):
+    """Return {topic: messages sent that the node did not take}, or None."""
+    if live.delivered is None:
+        return None
+    return {t: max(0, live.sent[t] - live.delivered[t]) for t in bag.INPUTS}
 
 
 def _published_until(live):
