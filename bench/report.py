@@ -167,7 +167,7 @@ def accuracy_section(accuracy):
     return ('### Accuracy\n\nLargest |M - M_ref| over the run, % of M_f,lim = '
             f'{accuracy["moment_limit_nm"]:.2f} N m; inputs sampled at the start of each '
             'step and held (zero-order hold).  Deterministic: one run.\n\n' + _table(
-                ['scenario', 'peak |M_ref|', 'exact 1 ms', 'Euler 1 ms', 'exact 10 ms',
+                ['scenario', 'peak of M_ref', 'exact 1 ms', 'Euler 1 ms', 'exact 10 ms',
                  'Euler 10 ms', 'exact 10 ms, mid-step inputs',
                  'FeedbackLoop 10 ms, 1 kHz inputs', 'FeedbackLoop vs exact',
                  'Radau vs LSODA'], rows))
@@ -224,8 +224,9 @@ def verdicts(results):
                           ('euler_1ms', 'Euler, 1 ms'), ('euler_10ms', 'Euler, 10 ms')):
             worst = max(r[key] for r in accuracy['rows'])
             case = max(accuracy['rows'], key=lambda r: r[key])['case']
+            shown = pct_value(worst) + ('' if math.isinf(worst) else ' %')
             out.append((f'error < 0.5 % of M_f,lim, every scenario: {text}',
-                        f'worst {pct_value(worst)} % ({case})', worst < ERROR_SHARE))
+                        f'worst {shown} ({case})', worst < ERROR_SHARE))
     return out
 
 
