@@ -27,6 +27,7 @@ Data flow per tick:
 
 from dataclasses import dataclass, field, replace
 import math
+from typing import NamedTuple
 
 from steer_feedback.model import SteeringMomentModel, TireParameters
 
@@ -104,8 +105,7 @@ class InputState:
         return self.value
 
 
-@dataclass(frozen=True)
-class TickResult:
+class TickResult(NamedTuple):
     """What one tick publishes and reports."""
 
     torque: float  # N m, the command for the wheel
@@ -127,6 +127,7 @@ class FeedbackLoop:
         self.model = SteeringMomentModel(tire)
         self.config = config if config is not None else FeedbackConfig()
         self.inputs = {name: InputState() for name in (ANGLE, RATE, SPEED)}
+        self._states = tuple(self.inputs.values())
         self._angle_anchor = None  # (angle, time) for the derived rate
         self._derived_rate = 0.0
         self._last_tick = None
@@ -156,16 +157,16 @@ class FeedbackLoop:
     # -- inputs ----------------------------------------------------------
     def _accept(self, name, value, now, limit):
         state = self.inputs[name]
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
+        if value.__class__ is not float and (
+                isinstance(value, bool) or not isinstance(value, (int, float))):
             reason = 'not a number'
-        elif not math.isfinite(value):
-            reason = 'not finite'
-        elif abs(value) > limit:
-            reason = 'out of range'
+        elif not -limit <= value <= limit:  # also false for NaN
+            reason = 'not finite' if not math.isfinite(value) else \
+                'out of range'
         elif not math.isfinite(now):
             reason = 'bad time'
         else:
-            state.value = float(value)
+            state.value = value = float(value)
             state.time = now
             state.interval_sum += value
             state.interval_count += 1
@@ -271,7 +272,9 @@ class FeedbackLoop:
         span = driven_end - start
         if span > 0.0:
             cfg = self.config
-            steps = max(1, math.ceil(span / cfg.integration_step - 1e-9))
+            # 0.1 % slack: float times near 1.7e9 s (epoch stamps) carry
+            # 0.2 us of rounding, which must not double the sub-steps.
+            steps = max(1, math.ceil(span / cfg.integration_step - 1e-3))
             if steps > cfg.max_substeps:
                 steps = cfg.max_substeps
                 self.capped_ticks += 1
@@ -306,8 +309,15 @@ class FeedbackLoop:
         speed_state = self.inputs[SPEED]
         speed = speed_state.interval_value()
         rate_input = ANGLE if source == 'angle' else RATE
-        stale = tuple(name for name in (rate_input, SPEED)
-                      if not self._fresh(name, now))
+        timeout = cfg.input_timeout
+        rate_fresh = rate_time is not None and now - rate_time <= timeout
+        speed_fresh = (speed_state.time is not None
+                       and now - speed_state.time <= timeout)
+        if rate_fresh and speed_fresh:
+            stale = ()
+        else:
+            stale = ((() if rate_fresh else (rate_input,))
+                     + (() if speed_fresh else (SPEED,)))
         # Before the first message of a rate source and of the speed, the
         # model is not run at all: its output is zero.
         started = rate_time is not None and speed_state.time is not None
@@ -315,36 +325,46 @@ class FeedbackLoop:
         if started and dt > 0.0:
             rate_until = rate_time + cfg.input_timeout
             steps = self._integrate(last, now, steer_rate, speed, rate_until)
-        for state in self.inputs.values():
-            state.interval_sum, state.interval_count = 0.0, 0
+        for state in self._states:
+            if state.interval_count:
+                state.interval_sum, state.interval_count = 0.0, 0
 
         moment = self.model.moment
-        raw = cfg.gain * moment
-        clamped = max(-cfg.max_torque, min(cfg.max_torque, raw))
-        saturated = clamped != raw
+        limit = cfg.max_torque
+        target = cfg.gain * moment
+        saturated = not -limit <= target <= limit
+        if saturated:
+            target = limit if target > 0.0 else -limit
 
-        goal = 1.0 if (started and not stale and self._enabled) else 0.0
+        fade = self._fade
         if dt > 0.0:
-            step = dt / cfg.fade_time
-            if self._fade < goal:
-                self._fade = min(goal, self._fade + step)
-            elif self._fade > goal:
-                self._fade = max(goal, self._fade - step)
-        target = clamped * self._fade
+            goal = 1.0 if (started and not stale and self._enabled) else 0.0
+            if fade != goal:
+                step = dt / cfg.fade_time
+                fade = min(goal, fade + step) if fade < goal else max(
+                    goal, fade - step)
+                self._fade = fade
         # A rate limit, and a per-tick cap for a tick that comes late (a
         # stalled process, a coarse /clock).
-        max_change = min(cfg.slew_rate * dt, cfg.max_step)
-        torque = self._torque + max(-max_change,
-                                    min(max_change, target - self._torque))
+        max_change = cfg.slew_rate * dt
+        if max_change > cfg.max_step:
+            max_change = cfg.max_step
+        change = target * fade - self._torque
+        if change > max_change:
+            change = max_change
+        elif change < -max_change:
+            change = -max_change
+        torque = self._torque + change
         # The target is within +-max_torque; a lowered max_torque is reached
         # at the slew rate too.  The device rating is never exceeded.
-        torque = max(-cfg.hard_max_torque, min(cfg.hard_max_torque, torque))
-        if not math.isfinite(torque):  # defensive: never publish a NaN
-            torque = 0.0
+        hard = cfg.hard_max_torque
+        if not -hard <= torque <= hard:  # also catches a NaN, defensively
+            torque = 0.0 if torque != torque else (
+                hard if torque > 0.0 else -hard)
         self._torque = torque
-        self.last = TickResult(torque, moment, steer_rate, speed, source,
-                               self._fade, saturated, stale, steps)
-        return self.last
+        self.last = result = TickResult(torque, moment, steer_rate, speed,
+                                        source, fade, saturated, stale, steps)
+        return result
 
     def shutdown_torque(self):
         """Return the command to send last: zero, remembered as sent."""

@@ -371,13 +371,12 @@ class SteeringMomentModel:
         M [N m] at the end.  Non-finite or negative dt, or non-finite
         inputs, raise ValueError: the state is never fed a NaN.
         """
-        if not (math.isfinite(steer_rate) and math.isfinite(speed)
-                and math.isfinite(dt)) or dt < 0.0:
+        # One sum checks all three (an overflowing sum is refused too).
+        if not math.isfinite(steer_rate + speed + dt) or dt < 0.0:
             raise ValueError(
                 'step needs finite steer_rate and speed and a finite dt >= 0,'
                 f' got steer_rate={steer_rate!r}, speed={speed!r}, dt={dt!r}')
-        if isinstance(substeps, bool) or not isinstance(substeps, int) \
-                or substeps < 1:
+        if substeps.__class__ is not int or substeps < 1:  # bool refused
             raise ValueError(f'substeps must be an integer >= 1, got '
                              f'{substeps!r}')
         stiffness = self._tire.torsional_stiffness

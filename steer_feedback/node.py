@@ -35,6 +35,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import InvalidParameterTypeException
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
@@ -107,6 +108,7 @@ class SteerFeedbackNode(Node):
         # (NTP) must not reset the tire.  Simulated time is the node's clock.
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._sim_time = self.get_parameter('use_sim_time').value
+        self._time_base = 0
         self._timer = self.create_timer(1.0 / self._rate_hz, self._on_tick)
         # Diagnostics on the steady clock: they report even when a
         # simulated /clock stops.
@@ -136,7 +138,9 @@ class SteerFeedbackNode(Node):
     def _apply_parameters(self, parameters):
         # Runs in the executor thread between ticks: a change is whole
         # at the next step boundary.
-        self._sim_time = self.get_parameter('use_sim_time').value
+        sim_time = self.get_parameter('use_sim_time').value
+        if sim_time != self._sim_time:  # another clock: a new time base
+            self._sim_time, self._time_base = sim_time, 0
         tire, config, rate_hz = settings_from(self._values())
         if tire != self.loop.model.tire:
             self.loop.set_tire(tire)
@@ -154,7 +158,12 @@ class SteerFeedbackNode(Node):
     # -- inputs and services ---------------------------------------------
     def _now(self):
         clock = self.get_clock() if self._sim_time else self._steady
-        return clock.now().nanoseconds * 1e-9
+        nanoseconds = clock.now().nanoseconds
+        if not self._time_base and nanoseconds:
+            # Seconds from the first time seen: a double keeps nanoseconds
+            # there, where epoch seconds (1.7e9) would round to 0.2 us.
+            self._time_base = nanoseconds
+        return (nanoseconds - self._time_base) * 1e-9
 
     def _input_callback(self, key, topic, handler):
         logger = self.get_logger()
@@ -188,8 +197,11 @@ class SteerFeedbackNode(Node):
         result = self.loop.tick(self._now())
         self._torque_msg.data = result.torque
         self._torque_pub.publish(self._torque_msg)
-        self._moment_msg.data = result.moment
-        self._moment_pub.publish(self._moment_msg)
+        # The moment is for people and recorders: a DDS write only when
+        # someone listens (the check costs a twentieth of the write).
+        if self._moment_pub.get_subscription_count():
+            self._moment_msg.data = result.moment
+            self._moment_pub.publish(self._moment_msg)
         self._stats.add(start, time.perf_counter(), 1.0 / self._rate_hz,
                         self._sim_time)
         if result.rate_source != self._source:
@@ -387,7 +399,10 @@ def main(args=None):
         print(f'steer_feedback: parameter refused: {error}', file=sys.stderr)
         rclpy.try_shutdown()
         return 2
-    executor = SingleThreadedExecutor()
+    if node.get_parameter('loop.executor').value == 'events':
+        executor = EventsExecutor()
+    else:
+        executor = SingleThreadedExecutor()
     executor.add_node(node)
     try:
         while not stop and rclpy.ok():

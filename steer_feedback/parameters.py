@@ -72,6 +72,11 @@ PARAMETERS = {
     'loop.rate_hz': Spec(
         'node', 'rate_hz', 1000.0, 'Hz', 1.0, 10000.0,
         'timer rate; one torque message per tick'),
+    'loop.executor': Spec(
+        'node', 'executor', 'events', '', text='rclpy executor that spins '
+        'the node: events (rclpy.experimental.EventsExecutor, less CPU and '
+        'latency) or single (SingleThreadedExecutor); start-up only',
+        read_only=True, choices=('events', 'single')),
     'loop.integration_step': Spec(
         'config', 'integration_step', _CFG.integration_step, 's', 1.0e-6,
         0.1, 'longest model sub-step within a tick'),
