@@ -342,11 +342,12 @@ def test_burst_of_messages_does_not_stall_the_timer(context, live_node):
         peer.send(rate=0.01 * (i % 7), speed=1.0)
     burst = time.monotonic() - start
     ticks = node.loop.ticks - ticks_before
-    # Ticks counted during the burst only (which this same process sends):
-    # a quarter of the rate is the bar on a shared 2-core machine; a stall
-    # gives none.
+    # Ticks counted during the burst only (which this same process sends,
+    # sharing the GIL): a stall gives none.  A tenth of the rate is the bar,
+    # so that a loaded 2-core machine does not fail it (a quarter once did,
+    # with the benchmarks running beside it).
     assert burst > 0.05
-    assert ticks >= 0.25 * 500 * burst, (ticks, burst)
+    assert ticks >= 0.1 * 500 * burst, (ticks, burst)
     assert node.loop.inputs['rate'].accepted > accepted_before
 
 
@@ -422,7 +423,9 @@ def test_diagnostics_report_inputs_loop_output_and_model(context,
 def test_wall_time_loop_runs_on_the_steady_clock(context, live_node):
     # A step of the system clock (NTP) must not look like a clock reset.
     node, _ = live_node
-    assert abs(node._now() - time.monotonic()) < 0.5
+    steady = node._steady.now().nanoseconds * 1e-9
+    assert abs(steady - time.monotonic()) < 0.5
+    assert abs(node._now() - (steady - node._time_base * 1e-9)) < 0.5
 
 
 def test_descriptors_carry_units_and_ranges(context, live_node):

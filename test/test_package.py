@@ -119,7 +119,8 @@ def test_package_xml_is_format_3_with_its_dependencies():
     assert root.findtext('license') == 'Apache-2.0'
     depends = {e.text for e in root if e.tag.endswith('depend')}
     assert {'rclpy', 'std_msgs', 'std_srvs', 'diagnostic_msgs',
-            'python3-numpy'} <= depends
+            'rcl_interfaces', 'rosgraph_msgs', 'python3-numpy',
+            'python3-matplotlib'} <= depends
     assert root.find('export/build_type').text == 'ament_python'
 
 
