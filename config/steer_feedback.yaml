@@ -14,6 +14,7 @@
     loop:
       rate_hz: 1000.0              # Hz, one torque message per tick
       executor: events             # events | single (start-up only)
+      realtime_priority: 0         # SCHED_FIFO 1-99, 0 off (start-up only)
       integration_step: 0.001      # s, longest model sub-step
       max_substeps: 100            # per tick
     input:

@@ -22,6 +22,7 @@ Services    ~/reset (std_srvs/Trigger), ~/enable (std_srvs/SetBool).
 """
 
 from dataclasses import dataclass
+import os
 import signal
 import sys
 import time
@@ -381,6 +382,22 @@ def _level(status, level, message):
     status.message = message
 
 
+def _set_realtime_priority(node):
+    """Move the process to SCHED_FIFO when loop.realtime_priority asks."""
+    priority = node.get_parameter('loop.realtime_priority').value
+    if not priority:
+        return
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    except (AttributeError, OSError) as error:
+        node.get_logger().warning(
+            f'loop.realtime_priority {priority}: not granted ({error}); '
+            'running with normal scheduling (run as root, with '
+            'CAP_SYS_NICE, or under chrt)')
+    else:
+        node.get_logger().info(f'running at SCHED_FIFO priority {priority}')
+
+
 def main(args=None):
     """Run the node until SIGINT or SIGTERM, then command zero torque."""
     # Own signal handling: rclpy's would shut the context down before the
@@ -399,6 +416,7 @@ def main(args=None):
         print(f'steer_feedback: parameter refused: {error}', file=sys.stderr)
         rclpy.try_shutdown()
         return 2
+    _set_realtime_priority(node)
     if node.get_parameter('loop.executor').value == 'events':
         executor = EventsExecutor()
     else:

@@ -77,6 +77,10 @@ PARAMETERS = {
         'the node: events (rclpy.experimental.EventsExecutor, less CPU and '
         'latency) or single (SingleThreadedExecutor); start-up only',
         read_only=True, choices=('events', 'single')),
+    'loop.realtime_priority': Spec(
+        'node', 'realtime_priority', 0, '', 0, 99, text='SCHED_FIFO '
+        'priority for the node process (0: normal scheduling); needs root '
+        'or CAP_SYS_NICE, else a warning; start-up only', read_only=True),
     'loop.integration_step': Spec(
         'config', 'integration_step', _CFG.integration_step, 's', 1.0e-6,
         0.1, 'longest model sub-step within a tick'),

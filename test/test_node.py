@@ -244,6 +244,24 @@ def test_bad_parameter_at_start_up_is_refused_with_a_reason(args, message):
     assert 'Traceback' not in output
 
 
+def test_realtime_priority_is_taken_or_refused_with_a_warning(context):
+    process = start_node('-p', 'loop.realtime_priority:=10')
+    peer = Peer(context)
+    spinner = Spinner(context, peer)
+    try:
+        peer.wait_connected()
+        policy = os.sched_getscheduler(process.pid)
+    finally:
+        code, output = stop_node(process)
+        spinner.stop()
+        peer.destroy_node()
+    assert code == 0, output
+    if 'SCHED_FIFO priority 10' in output:
+        assert policy == os.SCHED_FIFO
+    else:
+        assert 'not granted' in output and policy == os.SCHED_OTHER
+
+
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
 def test_shutdown_commands_zero_torque_last(context, sig):
     process = start_node('-p', 'output.slew_rate:=1000.0')
