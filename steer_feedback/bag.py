@@ -27,9 +27,22 @@ topic matches an input when it equals the node's name or ends with
 
 Every failure to read or write is a BagError with a one-line message that
 names the bag and what is wrong; nothing else escapes from here.
+
+Speed: with the rosbags release this was written against (BULK_ROSBAGS),
+MCAP storage is read and written in bulk, with numpy, a chunk at a time:
+reading takes each wanted message's record through the chunk's message
+index, writing lays out whole chunks of pre-serialised Float64 records,
+through rosbags' own Writer (its metadata.yaml, header and summary).  Any
+other rosbags version, sqlite3 storage, and every bag that the bulk reader
+does not recognise record for record (another record size, a message index
+that does not point at its messages, per-message compression) go through
+rosbags' per-message reader and writer: the same results, slower.
 """
 
 from dataclasses import dataclass, field
+import functools
+import importlib
+from io import BytesIO
 import os
 from pathlib import Path
 import shutil
@@ -53,10 +66,32 @@ SHORT_NAMES = {'angle': ANGLE_TOPIC, 'rate': RATE_TOPIC,
                'moment': MOMENT_TOPIC}
 STORAGES = ('mcap', 'sqlite3')
 
-# CDR, little endian: 4-byte encapsulation header, then the double.
+# std_msgs/msg/Float64 in CDR: a 4-byte encapsulation header (a 2-byte
+# representation id, 0x0001 little endian or 0x0000 big endian, and 2 option
+# bytes), then the double at offset 4 (it is 8-byte aligned relative to the
+# data after the header): 12 bytes, as rosbags' typestore writes it.
+FLOAT64_SIZE = 12
 _CDR_LE = b'\x00\x01\x00\x00'
 _FLOAT64_LE = struct.Struct('<4sd')
 _CDR_RECORD = np.dtype([('header', 'V4'), ('data', '<f8')])
+_CDR_RECORD_BE = np.dtype([('header', 'V4'), ('data', '>f8')])
+# The Float64 definition and type hash rosbags' Jazzy typestore gives (a
+# test checks): the writer takes them as they are, without the typestore.
+FLOAT64_MSGDEF = 'float64 data\n'
+FLOAT64_RIHS01 = ('RIHS01_705ba9c3d1a09df43737eb67095534de36fd426c0587779bda2'
+                  'bc51fe790182a')
+# An MCAP message record of a 12-byte message (opcode 0x05, the record's
+# length, channel id, sequence, log time, publish time, data; little
+# endian, packed): 43 bytes.
+_MCAP_MESSAGE = np.dtype([('opcode', 'u1'), ('length', '<u8'),
+                          ('channel', '<u2'), ('sequence', '<u4'),
+                          ('log_time', '<u8'), ('publish_time', '<u8'),
+                          ('data', 'V12')])
+_MCAP_INDEX_ENTRY = np.dtype([('log_time', '<u8'), ('offset', '<u8')])
+_MCAP_CHUNK_BYTES = 1 << 20  # rosbags' McapWriter closes a chunk past this
+# The rosbags releases whose McapReader / McapWriter internals the bulk
+# reader and writer use; with any other the per-message path is taken.
+BULK_ROSBAGS = ('0.11.9',)
 
 
 class BagError(Exception):
@@ -66,6 +101,44 @@ class BagError(Exception):
 def float64_cdr(value):
     """Serialize std_msgs/msg/Float64 ``value`` as little-endian CDR."""
     return _FLOAT64_LE.pack(_CDR_LE, value)
+
+
+def float64_cdr_array(values):
+    """Serialize many Float64 values at once: an array of 12-byte 'V12'."""
+    records = np.empty(len(values), _CDR_RECORD)
+    records['header'] = np.void(_CDR_LE)
+    records['data'] = values
+    return records.view(f'V{FLOAT64_SIZE}')
+
+
+def decode_float64(payload):
+    """
+    Decode 12-byte Float64 CDR messages (a 'V12' array) in bulk.
+
+    Returns (values, others): little- and big-endian messages decoded
+    (the option bytes ignored, as rosbags does), and the indices of those
+    with another representation id, whose values are left NaN.
+    """
+    payload = np.ascontiguousarray(payload)
+    raw = payload.view(np.uint8).reshape(-1, FLOAT64_SIZE)
+    ident = (raw[:, 0].astype(np.uint16) << 8) | raw[:, 1]
+    values = payload.view(_CDR_RECORD)['data'].astype(np.float64)
+    big = ident == 0
+    if big.any():
+        values[big] = payload[big].view(_CDR_RECORD_BE)['data']
+    others = np.flatnonzero(ident > 1)
+    values[others] = np.nan
+    return values, others
+
+
+@functools.lru_cache(maxsize=None)
+def bulk_rosbags():
+    """Return whether the installed rosbags is one the bulk I/O knows."""
+    from importlib.metadata import PackageNotFoundError, version
+    try:
+        return version('rosbags') in BULK_ROSBAGS
+    except PackageNotFoundError:  # pragma: no cover - vendored rosbags
+        return False
 
 
 def canonical(name):
@@ -162,6 +235,7 @@ class BagContents:
     series: dict = field(default_factory=dict)  # node topic -> Series
     other_topics: dict = field(default_factory=dict)  # name -> msgtype
     storage: str = ''
+    read_by: str = ''  # 'bulk' (MCAP chunks, numpy) or 'rosbags' (per message)
 
     @property
     def start(self):
@@ -194,22 +268,19 @@ def _check_path(path):
 
 def _reader_errors():
     """Exception types that mean 'this bag cannot be read'."""
-    from rosbags.highlevel import AnyReaderError
     from rosbags.rosbag2 import ReaderError
-    from rosbags.serde import SerdeError
-    from rosbags.typesys import TypesysError
-    errors = [AnyReaderError, ReaderError, SerdeError, TypesysError, OSError,
-              EOFError, KeyError, ValueError, struct.error]
+    errors = [ReaderError, OSError, EOFError, KeyError, ValueError,
+              struct.error]
     try:
         import apsw  # sqlite3 storage of rosbags
         errors.append(apsw.Error)
     except ImportError:  # pragma: no cover - rosbags depends on it
         pass
-    try:
-        import zstandard
-        errors.append(zstandard.ZstdError)
-    except (ImportError, AttributeError):  # pragma: no cover
-        pass
+    for module in ('compression.zstd', 'backports.zstd', 'zstandard'):
+        try:  # a damaged zstd chunk
+            errors.append(importlib.import_module(module).ZstdError)
+        except (ImportError, AttributeError):
+            pass
     return tuple(errors)
 
 
@@ -237,59 +308,15 @@ def read_topics(path, wanted, topic_map=None, required=()):
     lists topics that must be present; a missing one is an error naming
     the topics the bag has.
     """
-    from rosbags.highlevel import AnyReader
-    from rosbags.typesys import get_typestore, Stores
-
     path = _check_path(path)
     errors = _reader_errors()
     contents = BagContents(path=str(path))
     try:
-        with AnyReader([path], default_typestore=get_typestore(
-                Stores.ROS2_JAZZY)) as reader:
-            types = {}
-            for connection in reader.connections:
-                types.setdefault(connection.topic, set()).add(
-                    connection.msgtype)
-            counts = {}
-            for connection in reader.connections:
-                counts[connection.topic] = (counts.get(connection.topic, 0)
-                                            + connection.msgcount)
-            found = match_topics(types, wanted, topic_map)
-            for topic, recorded in found.items():
-                if recorded is None:
-                    continue
-                kinds = types[recorded]
-                if kinds != {FLOAT64}:
-                    raise BagError(
-                        f'{path}: {recorded} has message type '
-                        f'{", ".join(sorted(kinds))}; {topic} must be '
-                        f'{FLOAT64}')
-            for topic in required:
-                if found.get(topic) is None or not counts.get(found[topic]):
-                    what = ('has no messages' if found.get(topic)
-                            else 'is not in the bag')
-                    listing = ', '.join(
-                        f'{name} ({"/".join(sorted(kinds))}, '
-                        f'{counts.get(name, 0)} messages)'
-                        for name, kinds in sorted(types.items()))
-                    raise BagError(
-                        f'{path}: {topic} {what}; the bag has '
-                        f'{listing or "no topics"}. Map a recorded topic '
-                        f'with --topic-map {topic}=RECORDED')
-            used = {recorded: topic for topic, recorded in found.items()
-                    if recorded is not None}
-            contents.other_topics = {
-                name: '/'.join(sorted(kinds))
-                for name, kinds in types.items() if name not in used}
-            connections = [c for c in reader.connections if c.topic in used]
-            raw = {topic: ([], []) for topic in used.values()}
-            for connection, stamp, data in reader.messages(connections):
-                stamps, blobs = raw[used[connection.topic]]
-                stamps.append(stamp)
-                blobs.append(data)
-            for topic, (stamps, blobs) in raw.items():
-                contents.series[topic] = _series(
-                    topic, found[topic], stamps, blobs, reader, path)
+        reader = _open_reader(path)
+        try:
+            _read_into(contents, reader, path, wanted, topic_map, required)
+        finally:
+            reader.close()
     except BagError:
         raise
     except errors as error:
@@ -297,27 +324,431 @@ def read_topics(path, wanted, topic_map=None, required=()):
     return contents
 
 
-def _series(topic, recorded, stamps, blobs, reader, path):
-    stamps = np.asarray(stamps, dtype=np.int64)
-    if blobs and all(len(b) == 12 and b[:4] == _CDR_LE for b in blobs):
-        # Fast path: every message is 12 bytes of little-endian CDR.
-        values = np.frombuffer(b''.join(blobs), dtype=_CDR_RECORD)['data']
-        values = values.astype(np.float64)
+def _open_reader(path):
+    """Open rosbags' rosbag2 Reader (it parses no message definition)."""
+    from rosbags.rosbag2 import Reader
+    reader = Reader(path)
+    reader.open()
+    return reader
+
+
+@functools.lru_cache(maxsize=None)
+def _typestore():
+    """Jazzy's typestore (80 ms to import), for messages decoded singly."""
+    from rosbags.typesys import get_typestore, Stores
+    return get_typestore(Stores.ROS2_JAZZY)
+
+
+def _read_into(contents, reader, path, wanted, topic_map, required):
+    types = {}
+    for connection in reader.connections:
+        types.setdefault(connection.topic, set()).add(connection.msgtype)
+    counts = {}
+    for connection in reader.connections:
+        counts[connection.topic] = (counts.get(connection.topic, 0)
+                                    + connection.msgcount)
+    found = match_topics(types, wanted, topic_map)
+    for topic, recorded in found.items():
+        if recorded is None:
+            continue
+        kinds = types[recorded]
+        if kinds != {FLOAT64}:
+            raise BagError(
+                f'{path}: {recorded} has message type '
+                f'{", ".join(sorted(kinds))}; {topic} must be {FLOAT64}')
+    for topic in required:
+        if found.get(topic) is None or not counts.get(found[topic]):
+            what = ('has no messages' if found.get(topic)
+                    else 'is not in the bag')
+            listing = ', '.join(
+                f'{name} ({"/".join(sorted(kinds))}, '
+                f'{counts.get(name, 0)} messages)'
+                for name, kinds in sorted(types.items()))
+            raise BagError(
+                f'{path}: {topic} {what}; the bag has '
+                f'{listing or "no topics"}. Map a recorded topic '
+                f'with --topic-map {topic}=RECORDED')
+    used = {recorded: topic for topic, recorded in found.items()
+            if recorded is not None}
+    contents.other_topics = {
+        name: '/'.join(sorted(kinds))
+        for name, kinds in types.items() if name not in used}
+    storages = _bulk_storages(reader)
+    parts = _read_mcap(storages, used) if storages else None
+    if parts is None:
+        contents.read_by = 'rosbags'
+        parts = _read_messages(reader, used)
     else:
-        values = np.empty(len(blobs), dtype=np.float64)
-        for i, blob in enumerate(blobs):
-            try:
-                values[i] = reader.deserialize(blob, FLOAT64).data
-            except Exception as error:  # noqa: B902 - any decoding failure
-                raise BagError(
-                    f'{path}: message {i} of {recorded} ({FLOAT64}) cannot '
-                    f'be decoded: {error}') from None
+        contents.read_by = 'bulk'
+    for topic, pieces in parts.items():
+        contents.series[topic] = _series(topic, found[topic], pieces, path)
+
+
+def _read_messages(reader, used):
+    """Every message of ``used`` through rosbags: {topic: [(stamps, data)]}."""
+    connections = [c for c in reader.connections if c.topic in used]
+    raw = {topic: ([], []) for topic in used.values()}
+    for connection, stamp, data in reader.messages(connections):
+        stamps, blobs = raw[used[connection.topic]]
+        stamps.append(stamp)
+        blobs.append(data)
+    return {topic: [(np.asarray(stamps, dtype=np.int64), blobs)]
+            for topic, (stamps, blobs) in raw.items()}
+
+
+def _bulk_storages(reader):
+    """Return the bag's MCAP storages if the bulk reader can take them."""
+    if not bulk_rosbags():
+        return None
+    from rosbags.rosbag2.reader import DirectoryReader
+    from rosbags.rosbag2.storage_mcap import McapReader
+    storage = reader.storage
+    if isinstance(storage, DirectoryReader):
+        if storage.metadata.compression_mode == 'message':
+            return None
+        storages = list(storage.storages)
+    else:
+        storages = [storage]
+    if all(isinstance(s, McapReader) and s.chunks and s.bio is not None
+           for s in storages):
+        return storages
+    return None
+
+
+def _read_mcap(storages, used):
+    """
+    Read the messages of ``used`` from MCAP storages, in bulk.
+
+    Each chunk's message index gives its messages' offsets; the records
+    there are read as an array.  Returns {topic: [(stamps, data)]}, one
+    piece per storage file, each in the order rosbags yields (time, then
+    chunk, then record), or None if a record is not what the index says
+    (another size, channel or time), or the indexes do not add up to the
+    file's message counts: rosbags then reads the bag.
+    """
+    from rosbags.rosbag2.storage_mcap import decompress
+    parts = {topic: [] for topic in used.values()}
+    for storage in storages:
+        channels = {c.id: used[c.topic] for c in storage.connections
+                    if c.topic in used}
+        expected = {c.id: c.msgcount for c in storage.connections
+                    if c.id in channels}
+        indexed = dict.fromkeys(channels, 0)
+        pieces = {topic: [] for topic in parts}
+        for chunk in sorted(storage.chunks,
+                            key=lambda c: c.chunk_start_offset):
+            wanted = [cid for cid in channels if chunk.channel_count.get(cid)]
+            if not wanted:
+                continue
+            data = _chunk_data(storage.bio, chunk, decompress)
+            if data is None:
+                return None
+            found = {}
+            for cid in wanted:
+                index = _message_index(storage.bio, chunk, cid)
+                if index is None:
+                    return None
+                offsets = index['offset'].astype(np.int64)
+                if np.any(np.diff(offsets) <= 0):
+                    order = np.argsort(offsets, kind='stable')
+                    index, offsets = index[order], offsets[order]
+                    if np.any(np.diff(offsets) == 0):  # one record twice
+                        return None
+                indexed[cid] += len(index)
+                records = _records_at(data, offsets)
+                if records is None or not (
+                        np.all(records['opcode'] == 0x05)
+                        and np.all(records['length']
+                                   == _MCAP_MESSAGE.itemsize - 9)
+                        and np.all(records['channel'] == cid)
+                        and np.array_equal(records['log_time'],
+                                           index['log_time'])):
+                    return None
+                found.setdefault(channels[cid], []).append(
+                    (offsets, records))
+            for topic, runs in found.items():
+                if len(runs) > 1:  # two connections of one topic: by place
+                    offsets = np.concatenate([o for o, _ in runs])
+                    records = np.concatenate([r for _, r in runs])
+                    runs = [(None, records[np.argsort(offsets,
+                                                      kind='stable')])]
+                records = runs[0][1]
+                pieces[topic].append((records['log_time'], records['data']))
+        if indexed != expected:  # messages that no index points at
+            return None
+        for topic, runs in pieces.items():
+            if not runs:
+                continue
+            stamps = np.concatenate([s for s, _ in runs]).astype(np.int64)
+            data = np.concatenate([d for _, d in runs])
+            if np.any(np.diff(stamps) < 0):  # chunk, then record, order
+                order = np.argsort(stamps, kind='stable')
+                stamps, data = stamps[order], data[order]
+            parts[topic].append((stamps, data))
+    return parts
+
+
+def _chunk_data(bio, chunk, decompress):
+    """Return the records of an MCAP chunk, or None if it is not one."""
+    bio.seek(chunk.chunk_start_offset)
+    record = bio.read(chunk.chunk_length)
+    if len(record) != chunk.chunk_length or record[0] != 0x06:
+        return None
+    size, crc, name_length = struct.unpack_from('<QII', record, 25)
+    start = 41 + name_length
+    if start + 8 > len(record):
+        return None
+    compression = record[41:start].decode(errors='replace')
+    (stored,) = struct.unpack_from('<Q', record, start)
+    body = record[start + 8:start + 8 + stored]
+    if len(body) != stored:
+        return None
+    # rosbags' own check of the size and CRC: a ReaderError if they fail.
+    return decompress(body, compression, size, crc)
+
+
+def _message_index(bio, chunk, cid):
+    """Return a chunk's message index of channel ``cid``, or None."""
+    offset = chunk.message_index_offsets.get(cid)
+    if offset is None:
+        return None
+    bio.seek(offset)
+    head = bio.read(15)
+    if len(head) != 15 or head[0] != 0x07:
+        return None
+    length, channel, size = struct.unpack_from('<QHI', head, 1)
+    if (channel != cid or length != 6 + size
+            or size % _MCAP_INDEX_ENTRY.itemsize):
+        return None
+    body = bio.read(size)
+    if len(body) != size:
+        return None
+    return np.frombuffer(body, _MCAP_INDEX_ENTRY)
+
+
+def _records_at(data, offsets):
+    """Return the 43-byte records at ``offsets`` (increasing), or None."""
+    size = _MCAP_MESSAGE.itemsize
+    if not len(offsets) or offsets[0] < 0 or offsets[-1] + size > len(data):
+        return None
+    steps = np.diff(offsets)
+    if len(steps) and np.all(steps == steps[0]) and steps[0] >= size:
+        # Evenly spaced (a channel's records among others of one size): a
+        # strided view, no copy.
+        return np.ndarray((len(offsets),), _MCAP_MESSAGE, data,
+                          int(offsets[0]), (int(steps[0]),))
+    # Else a view of the records that start r bytes into the chunk, for
+    # each r = offset mod 43, and the rows of it at the offsets.
+    residues = offsets % size
+    records = np.empty(len(offsets), _MCAP_MESSAGE)
+    for residue in np.unique(residues).tolist():
+        rows = residues == residue
+        view = np.frombuffer(data, _MCAP_MESSAGE,
+                             (len(data) - residue) // size, residue)
+        records[rows] = view[(offsets[rows] - residue) // size]
+    return records
+
+
+def _series(topic, recorded, pieces, path):
+    """One Series from its pieces [(stamps, data)], one per file."""
+    stamps = np.concatenate([s for s, _ in pieces] or [np.empty(0, np.int64)])
+    values = np.concatenate([_values(data, path, recorded)
+                             for _, data in pieces] or [np.empty(0)])
     reordered = 0
     if len(stamps) > 1 and np.any(np.diff(stamps) < 0):
         order = np.argsort(stamps, kind='stable')
         reordered = int(np.count_nonzero(order != np.arange(len(order))))
         stamps, values = stamps[order], values[order]
     return Series(topic, recorded, stamps, values, reordered)
+
+
+def _values(data, path, recorded):
+    """Decode Float64 messages: a 'V12' array, or a list of bytes."""
+    if isinstance(data, list):
+        if not all(len(blob) == FLOAT64_SIZE for blob in data):
+            # Padded or malformed: one by one, as rosbags decodes them.
+            return _deserialize(data, range(len(data)), np.empty(len(data)),
+                                path, recorded)
+        data = np.frombuffer(b''.join(data), f'V{FLOAT64_SIZE}')
+    values, others = decode_float64(data)
+    if len(others):  # another representation id: rosbags refuses it
+        values = _deserialize(data, others.tolist(), values, path, recorded)
+    return values
+
+
+def _deserialize(data, which, values, path, recorded):
+    """Decode messages ``which`` of ``data`` one by one with the typestore."""
+    for i in which:
+        try:
+            values[i] = _typestore().deserialize_cdr(bytes(data[i]),
+                                                     FLOAT64).data
+        except Exception as error:  # noqa: B902 - any decoding failure
+            raise BagError(
+                f'{path}: message {i} of {recorded} ({FLOAT64}) cannot '
+                f'be decoded: {error}') from None
+    return values
+
+
+def _bulk_writer():
+    """Return _bulk_writer_class(), or None for another rosbags release."""
+    return _bulk_writer_class() if bulk_rosbags() else None
+
+
+@functools.lru_cache(maxsize=None)
+def _bulk_writer_class():
+    """
+    Return rosbags' Writer with storages that take many messages a call.
+
+    write_many(connections, which, stamps, data) writes message k, of
+    ``connections[which[k]]`` at ``stamps[k]`` with 12-byte ``data[k]``,
+    in the order given: what Writer.write does for each, in one call, and
+    the same bytes (message index records in the order of each channel's
+    first message in the chunk, as McapWriter's dict has them).
+    """
+    from rosbags.rosbag2 import StoragePlugin, Writer, WriterError
+    from rosbags.rosbag2 import storage_mcap as mcap
+    from rosbags.rosbag2.storage_sqlite3 import Sqlite3Writer
+
+    class McapBulkWriter(mcap.McapWriter):
+        """rosbags' McapWriter, with whole chunks laid out by numpy."""
+
+        def __init__(self, path, compression):
+            super().__init__(path, compression)
+            self.bulk_index = []  # (channels, log times, offsets), open chunk
+
+        def write_many(self, channels, stamps, data):
+            size = _MCAP_MESSAGE.itemsize
+            template = np.zeros(1, _MCAP_MESSAGE)
+            template['opcode'] = 0x05
+            template['length'] = size - 9
+            records = np.repeat(template, len(stamps))  # sequence 0
+            records['channel'] = channels
+            records['log_time'] = stamps
+            records['publish_time'] = stamps
+            records['data'] = data
+            raw = records.view(np.uint8)
+            done = 0
+            while done < len(records):
+                chunk = self.chunk
+                base = chunk.bio.tell()
+                # As McapWriter.write: close the chunk after the record that
+                # takes it past 1 MiB.
+                part = records[done:done + max(
+                    1, (_MCAP_CHUNK_BYTES - base) // size + 1)]
+                chunk.bio.write(raw[done * size:(done + len(part)) * size])
+                times = part['log_time']
+                self.bulk_index.append((
+                    part['channel'].copy(), times.copy(),
+                    base + size * np.arange(len(part), dtype=np.uint64)))
+                low, high = int(times.min()), int(times.max())
+                chunk.message_start_time = min(low, chunk.message_start_time)
+                chunk.message_end_time = max(high, chunk.message_end_time)
+                self.message_start_time = min(low, self.message_start_time)
+                self.message_end_time = max(high, self.message_end_time)
+                done += len(part)
+                if chunk.bio.tell() > _MCAP_CHUNK_BYTES:
+                    self.close_chunk()
+            ids, counts = np.unique(channels, return_counts=True)
+            for cid, count in zip(ids.tolist(), counts.tolist()):
+                self.channel_stats[cid] += count
+
+        def close_chunk(self):
+            # McapWriter.close_chunk's records, with the message index
+            # records of write_many built as arrays (and those of write as
+            # McapWriter keeps them).
+            chunk = self.chunk
+            pieces, self.bulk_index = self.bulk_index, []
+            for cid, msgs in chunk.msgs.items():
+                if msgs:
+                    pairs = np.array(msgs, dtype=np.uint64).reshape(-1, 2)
+                    pieces.append((np.full(len(pairs), cid, np.uint16),
+                                   pairs[:, 0], pairs[:, 1]))
+            size = chunk.bio.tell()
+            name = self.compression.encode()
+            with chunk.bio.getbuffer() as body:
+                stored = body if not name else self.compressor(bytes(body))
+                chunk_start = self.bio.tell()
+                self.bio.write(struct.pack(
+                    '<BQQQQII', 0x06, 40 + len(name) + len(stored),
+                    chunk.message_start_time, chunk.message_end_time, size,
+                    0, len(name)))
+                self.bio.write(name + struct.pack('<Q', len(stored)))
+                self.bio.write(stored)
+                stored = len(stored)
+            chunk_end = self.bio.tell()
+            offsets = []
+            if pieces:
+                cids, times, places = (np.concatenate(column)
+                                       for column in zip(*pieces))
+                if np.any(np.diff(places.astype(np.int64)) < 0):
+                    order = np.argsort(places, kind='stable')
+                    cids, times, places = (cids[order], times[order],
+                                           places[order])
+                # One record a channel, in the order of its first message
+                # in the chunk (McapWriter's dict order), entries in
+                # record order.
+                order = np.argsort(cids, kind='stable')
+                entries = np.empty(len(order), _MCAP_INDEX_ENTRY)
+                entries['log_time'] = times[order]
+                entries['offset'] = places[order]
+                ranked = cids[order]
+                starts = np.flatnonzero(np.r_[True, ranked[1:] != ranked[:-1]])
+                ends = np.r_[starts[1:], len(ranked)]
+                index = []
+                for k in np.argsort(order[starts]).tolist():
+                    cid, run = int(ranked[starts[k]]), entries[
+                        starts[k]:ends[k]]
+                    offsets.append((cid, chunk_end + sum(map(len, index))))
+                    index.append(struct.pack('<BQHI', 0x07, 6 + run.nbytes,
+                                             cid, run.nbytes))
+                    index.append(run.tobytes())
+                self.bio.write(b''.join(index))
+            rec = BytesIO()
+            mcap.write_uint64(rec, chunk.message_start_time)
+            mcap.write_uint64(rec, chunk.message_end_time)
+            mcap.write_uint64(rec, chunk_start)
+            mcap.write_uint64(rec, chunk_end - chunk_start)
+            mcap.write_uint32(rec, len(offsets) * 10)
+            for cid, offset in offsets:
+                mcap.write_uint16(rec, cid)
+                mcap.write_uint64(rec, offset)
+            mcap.write_uint64(rec, self.bio.tell() - chunk_end)
+            mcap.write_string(rec, self.compression)
+            mcap.write_uint64(rec, stored)
+            mcap.write_uint64(rec, size)
+            self.chunks.append(rec)
+            self.chunk = mcap.PendingChunk(2**63 - 1, 0, BytesIO(),
+                                           type(chunk.msgs)(list))
+
+    class Sqlite3BulkWriter(Sqlite3Writer):
+        """rosbags' Sqlite3Writer, with one executemany for many."""
+
+        def write_many(self, channels, stamps, data):
+            self.cursor.executemany(
+                'INSERT INTO messages (topic_id, timestamp, data) '
+                'VALUES(?, ?, ?)',
+                zip(channels.tolist(), stamps.tolist(), data.tolist()))
+
+    class BulkWriter(Writer):
+        """rosbags' Writer with write_many."""
+
+        STORAGE_PLUGINS = {StoragePlugin.MCAP: McapBulkWriter,
+                           StoragePlugin.SQLITE3: Sqlite3BulkWriter}
+
+        def write_many(self, connections, which, stamps, data):
+            if not self.storage:
+                raise WriterError('Bag was not opened.')
+            if not len(stamps):
+                return
+            ids = np.array([c.id for c in connections], np.uint16)[which]
+            self.storage.write_many(ids, stamps, data)
+            counts = np.bincount(which, minlength=len(connections))
+            for connection, count in zip(connections, counts.tolist()):
+                self.counts[connection.id] += count
+            self.min_timestamp = min(int(stamps.min()), self.min_timestamp)
+            self.max_timestamp = max(int(stamps.max()), self.max_timestamp)
+
+    return BulkWriter
 
 
 def write_bag(path, series, storage='mcap', custom_data=None):
@@ -327,11 +758,11 @@ def write_bag(path, series, storage='mcap', custom_data=None):
     series: iterable of (topic, stamps [ns], values).  Topics are written
     fully qualified (leading slash).  A path ending in '.mcap' gives a bare
     MCAP file; otherwise a bag directory with metadata.yaml in ``storage``
-    ('mcap' or 'sqlite3').  Messages go in time order.  The bag appears at
-    ``path`` only when complete: nothing is left behind on failure.
+    ('mcap' or 'sqlite3').  Messages go in time order (equal stamps in the
+    order of ``series``).  The bag appears at ``path`` only when complete:
+    nothing is left behind on failure.
     """
     from rosbags.rosbag2 import StoragePlugin, Writer, WriterError
-    from rosbags.typesys import get_typestore, Stores
 
     path = Path(path)
     bare = path.suffix == '.mcap'
@@ -346,18 +777,21 @@ def write_bag(path, series, storage='mcap', custom_data=None):
         raise BagError(f'{path}: directory {parent} does not exist')
     series = [(t, np.asarray(s, dtype=np.int64),
                np.asarray(v, dtype=np.float64)) for t, s, v in series]
-    typestore = get_typestore(Stores.ROS2_JAZZY)
+    if any(len(s) and s.min() < 0 for _, s, _ in series):
+        raise BagError(f'{path}: cannot write stamps before 1970 (negative '
+                       'nanoseconds)')
     plugin = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
+    writer_class = _bulk_writer() or Writer
     work = Path(tempfile.mkdtemp(prefix='.' + path.name + '.', dir=parent))
     try:
         bag_dir = work / 'bag'
-        with Writer(bag_dir, version=9,
-                    storage_plugin=plugin[storage]) as writer:
+        with writer_class(bag_dir, version=9,
+                          storage_plugin=plugin[storage]) as writer:
             for key, value in (custom_data or {}).items():
                 writer.set_custom_data(key, value)
-            connections = [writer.add_connection('/' + t.lstrip('/'),
-                                                 FLOAT64, typestore=typestore)
-                           for t, _, _ in series]
+            connections = [writer.add_connection(
+                '/' + t.lstrip('/'), FLOAT64, msgdef=FLOAT64_MSGDEF,
+                rihs01=FLOAT64_RIHS01) for t, _, _ in series]
             if series:
                 stamps = np.concatenate([s for _, s, _ in series])
                 values = np.concatenate([v for _, _, v in series])
@@ -365,12 +799,15 @@ def write_bag(path, series, storage='mcap', custom_data=None):
                                         for i, (_, s, _) in
                                         enumerate(series)])
                 order = np.argsort(stamps, kind='stable')
-                write = writer.write
-                pack = _FLOAT64_LE.pack
-                for i, stamp, value in zip(which[order].tolist(),
-                                           stamps[order].tolist(),
-                                           values[order].tolist()):
-                    write(connections[i], stamp, pack(_CDR_LE, value))
+                stamps, which = stamps[order], which[order]
+                data = float64_cdr_array(values[order])
+                if hasattr(writer, 'write_many'):
+                    writer.write_many(connections, which, stamps, data)
+                else:
+                    write = writer.write
+                    for i, stamp, blob in zip(which.tolist(), stamps.tolist(),
+                                              data.tolist()):
+                        write(connections[i], stamp, blob)
         if bare:
             (inner,) = bag_dir.glob('*.mcap')
             os.replace(inner, path)

@@ -34,8 +34,11 @@ See docs/replay.md.
 """
 
 import argparse
+import contextlib
 from dataclasses import dataclass, field
+import gc
 import math
+from operator import attrgetter
 import os
 from pathlib import Path
 import signal
@@ -132,7 +135,7 @@ class ReplayResult:
     messages: int
     rejected: dict = field(default_factory=dict)  # topic -> {reason: n}
     clock_resets: int = 0
-    seconds: float = 0.0  # wall time of the loop itself
+    seconds: float = 0.0  # wall time of replay(): merge, loop, columns
 
 
 def replay(contents, tire, config, rate_hz, clock_hz=None):
@@ -142,50 +145,55 @@ def replay(contents, tire, config, rate_hz, clock_hz=None):
     clock_hz None: the node on a clock that ticks with the bag (wall time,
     or a fine /clock): ticks every 1/rate_hz s from the first message.
     clock_hz given: the node with use_sim_time and a /clock at clock_hz.
+    The loop's times are seconds since the first input message (the bag's
+    nanoseconds less that integer base, times 1e-9), as the node's clock
+    is seconds since its first reading: a double keeps nanoseconds there.
     """
+    began = time.perf_counter()
     stamps, kinds, values = merged_inputs(contents)
     start, end = int(stamps[0]), int(stamps[-1])
     loop = FeedbackLoop(tire, config)
-    if clock_hz is None:
-        period = 1e9 / rate_hz
-        count = int(math.floor((end - start) / period + 1e-9)) + 1
-        ticks = (start + np.round(np.arange(count) * period)
-                 .astype(np.int64)).tolist()
-        began = time.perf_counter()
-        results, angles = _run_ticks(loop, stamps, kinds, values, ticks)
-    else:
-        began = time.perf_counter()
-        ticks, results, angles = _run_clock(loop, stamps, kinds, values,
-                                            rate_hz, clock_hz, start, end)
-    seconds = time.perf_counter() - began
-    return _result(loop, ticks, results, angles, start, len(stamps),
-                   seconds)
+    with _collector_paused():
+        if clock_hz is None:
+            period = 1e9 / rate_hz
+            count = int(math.floor((end - start) / period + 1e-9)) + 1
+            ticks = start + np.round(np.arange(count) * period).astype(
+                np.int64)
+            results, angles = _run_ticks(loop, stamps, kinds, values, ticks,
+                                         start)
+        else:
+            ticks, results, angles = _run_clock(
+                loop, stamps, kinds, values, rate_hz, clock_hz, start, end)
+        result = _result(loop, ticks, results, angles, start, len(stamps))
+    result.seconds = time.perf_counter() - began
+    return result
 
 
-def _run_ticks(loop, stamps, kinds, values, ticks):
-    """Run the hot loop: ticks due before a message run before it is fed."""
+def _run_ticks(loop, stamps, kinds, values, ticks, start):
+    """
+    Run the hot loop: ticks due before a message run before it is fed.
+
+    Each tick k first feeds the messages stamped at or before it, in time
+    order (searchsorted once), then ticks: a tick at a message's instant
+    sees that message.
+    """
     feed = (loop.on_angle, loop.on_rate, loop.on_speed)
     tick = loop.tick
     angle_state = loop.inputs[ANGLE]
+    nan = math.nan
     results, angles = [], []
     keep, keep_angle = results.append, angles.append
-    count = len(ticks)
-    ticks = ticks + [2 ** 63 - 1]  # sentinel: never due
-    k, due = 0, ticks[0]
-    for stamp, kind, value in zip(stamps.tolist(), kinds.tolist(),
-                                  values.tolist()):
-        while due < stamp:
-            keep(tick(due * 1e-9))  # the node: nanoseconds * 1e-9
-            keep_angle(angle_state.value if angle_state.time is not None
-                       else math.nan)
-            k += 1
-            due = ticks[k]
-        feed[kind](value, stamp * 1e-9)
-    while k < count:
-        keep(tick(ticks[k] * 1e-9))
+    fed = np.searchsorted(stamps, ticks, side='right').tolist()
+    kinds, values = kinds.tolist(), values.tolist()
+    times = ((stamps - start) * 1e-9).tolist()
+    j = 0
+    for until, now in zip(fed, ((ticks - start) * 1e-9).tolist()):
+        while j < until:
+            feed[kinds[j]](values[j], times[j])
+            j += 1
+        keep(tick(now))
         keep_angle(angle_state.value if angle_state.time is not None
-                   else math.nan)
-        k += 1
+                   else nan)
     return results, angles
 
 
@@ -213,46 +221,71 @@ def _run_clock(loop, stamps, kinds, values, rate_hz, clock_hz, start, end):
     tick = loop.tick
     angle_state = loop.inputs[ANGLE]
     period = int(round(1e9 / rate_hz))
-    clocks = clock_times(start, end, clock_hz).tolist()
+    clocks = clock_times(start, end, clock_hz)
+    # Each clock value: the messages at or before it are fed (stamped with
+    # the clock before it), then the node's clock moves to it.
+    fed = np.searchsorted(stamps, clocks, side='right').tolist()
+    clocks = clocks.tolist()
     ticks, results, angles = [], [], []
     now = start  # the node's clock
     due = 0  # the timer: next multiple of the period at or after now
-    i, count = 0, len(stamps)
-    stamps, kinds, values = stamps.tolist(), kinds.tolist(), values.tolist()
-    for clock in clocks:
-        while i < count and stamps[i] <= clock:
-            feed[kinds[i]](values[i], now * 1e-9)
+    i = 0
+    kinds, values = kinds.tolist(), values.tolist()
+    for clock, until in zip(clocks, fed):
+        stamp = (now - start) * 1e-9
+        while i < until:
+            feed[kinds[i]](values[i], stamp)
             i += 1
         now = clock
         if now >= due:
-            results.append(tick(now * 1e-9))
+            results.append(tick((now - start) * 1e-9))
             ticks.append(now)
             angles.append(angle_state.value if angle_state.time is not None
                           else math.nan)
             due = (now // period + 1) * period
-    return ticks, results, angles
+    return np.asarray(ticks, dtype=np.int64), results, angles
 
 
-def _result(loop, ticks, results, angles, start, messages, seconds):
-    source_code = {name: i for i, name in enumerate(RATE_SOURCES)}
+def _columns(results):
+    """Return {field: array} of TickResults (a NamedTuple or a dataclass)."""
+    count = len(results)
+    columns = {name: np.fromiter(map(attrgetter(name), results), float, count)
+               for name in ('torque', 'moment', 'steer_rate', 'speed', 'fade')}
+    code = {name: i for i, name in enumerate(RATE_SOURCES)}.get
+    columns['rate_source'] = np.fromiter(
+        (code(source, 0) for source in map(attrgetter('rate_source'),
+                                           results)), np.int8, count)
+    return columns
+
+
+def _result(loop, ticks, results, angles, start, messages):
     rejected = {}
     for kind, topic in zip(KINDS, bag.INPUTS):
         if loop.inputs[kind].rejected:
             rejected[topic] = dict(loop.inputs[kind].rejected)
-    column = np.fromiter
     return ReplayResult(
         stamps=np.asarray(ticks, dtype=np.int64),
-        torque=column((r.torque for r in results), float, len(results)),
-        moment=column((r.moment for r in results), float, len(results)),
-        steer_rate=column((r.steer_rate for r in results), float,
-                          len(results)),
-        speed=column((r.speed for r in results), float, len(results)),
-        angle=np.asarray(angles, dtype=float),
-        fade=column((r.fade for r in results), float, len(results)),
-        rate_source=column((source_code.get(r.rate_source, 0)
-                            for r in results), np.int8, len(results)),
-        start=start, messages=messages, rejected=rejected,
-        clock_resets=loop.clock_resets, seconds=seconds)
+        angle=np.asarray(angles, dtype=float), start=start,
+        messages=messages, rejected=rejected,
+        clock_resets=loop.clock_resets, **_columns(results))
+
+
+@contextlib.contextmanager
+def _collector_paused():
+    """
+    Pause the cyclic garbage collector over the loop.
+
+    The loop allocates a TickResult a tick and no cycles: without the
+    pause, Python's collector walks the growing list of results again and
+    again, 20-25 % of the loop's time.  Results do not depend on it.
+    """
+    was_on = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_on:
+            gc.enable()
 
 
 def input_series(contents, until=None):

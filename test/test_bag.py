@@ -173,15 +173,228 @@ def test_bad_topic_map_items(item, message):
         bag.parse_topic_map(['rate=/a', 'steering/rate=/b'])
 
 
-def test_big_endian_cdr_is_decoded_by_the_typestore(tmp_path):
+def test_big_endian_cdr_is_decoded(tmp_path):
     big = [(START + k, struct.pack('>4sd', b'\x00\x00\x00\x00', k + 0.25))
            for k in range(3)]
     topics = node_topics()
     topics['/steering/rate'] = (bag.FLOAT64, big)
     contents = bag.read_topics(write_raw(tmp_path / 'be', topics),
                                bag.INPUTS)
+    assert contents.read_by == 'bulk'
     np.testing.assert_array_equal(contents.series[bag.RATE_TOPIC].values,
                                   [0.25, 1.25, 2.25])
+
+
+def test_float64_constants_are_the_typestore_s():
+    store = get_typestore(Stores.ROS2_JAZZY)
+    msgdef, _ = store.generate_msgdef(bag.FLOAT64, ros_version=2)
+    assert msgdef == bag.FLOAT64_MSGDEF
+    assert store.hash_rihs01(bag.FLOAT64) == bag.FLOAT64_RIHS01
+
+
+def test_float64_in_bulk_is_the_typestore_s():
+    store = get_typestore(Stores.ROS2_JAZZY)
+    msgtype = store.types[bag.FLOAT64]
+    values = [0.0, -0.0, 1.5, -2e-300, 1e300, math.inf, -math.inf, math.nan]
+    data = bag.float64_cdr_array(values)
+    assert data.dtype.itemsize == bag.FLOAT64_SIZE == 12
+    assert data.tolist() == [bag.float64_cdr(v) for v in values]
+    big = [bytes(store.serialize_cdr(msgtype(data=v), bag.FLOAT64,
+                                     little_endian=False)) for v in values]
+    assert {b[:4] for b in big} == {b'\x00\x00\x00\x00'}
+    for blobs in (data.tolist(), big):
+        decoded, others = bag.decode_float64(
+            np.frombuffer(b''.join(blobs), 'V12'))
+        assert not len(others)
+        np.testing.assert_array_equal(decoded, values)  # NaN == NaN here
+        assert math.copysign(1.0, decoded[1]) == -1.0
+    # Another representation id (XCDR2, here 0x0007) is left to rosbags.
+    odd = np.frombuffer(b'\x00\x07\x00\x00' + bytes(8) + data.tobytes(),
+                        'V12')
+    decoded, others = bag.decode_float64(odd)
+    assert others.tolist() == [0] and math.isnan(decoded[0])
+
+
+def big_bag(path):
+    """
+    Write inputs over several MCAP chunks, among records of other sizes.
+
+    In time order but for a shuffled stretch, with equal stamps.
+    """
+    rng = np.random.default_rng(5)
+    count = 12_000
+    stamps = START + np.sort(rng.integers(0, 10 ** 9, count))
+    stamps[100:110] = stamps[100]
+    store = typestore()
+    steer = store.types['my_msgs/msg/Steer']
+    events = [('/steering/rate', bag.FLOAT64, s, float(np.sin(k / 50)))
+              for k, s in enumerate(stamps)]
+    events += [('/steering/angle', bag.FLOAT64, s, float(k))
+               for k, s in enumerate(stamps[::3])]
+    events += [('/wheel/speed', bag.FLOAT64, s, 1.0 + k)
+               for k, s in enumerate(stamps[::2])]
+    events += [('/other/float', bag.FLOAT64, s, 2.0) for s in stamps[::5]]
+    events += [('/vehicle/steer', 'my_msgs/msg/Steer', s,
+                steer(value=1.0, label='x' * (k % 7)))
+               for k, s in enumerate(stamps[::4])]
+    events.sort(key=lambda e: e[2])
+    shuffled = rng.permutation(3000)
+    events[:3000] = [events[i] for i in shuffled]
+    with Writer(path, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
+        connections = {}
+        for topic, msgtype, stamp, msg in events:
+            if topic not in connections:
+                connections[topic] = writer.add_connection(
+                    topic, msgtype, typestore=store)
+            if isinstance(msg, float):
+                msg = store.types[msgtype](data=msg)
+            writer.write(connections[topic], int(stamp),
+                         store.serialize_cdr(msg, msgtype))
+    return Path(path)
+
+
+def per_message(monkeypatch, path, *args):
+    """read_topics through rosbags' per-message reader."""
+    with monkeypatch.context() as patch:
+        patch.setattr(bag, 'bulk_rosbags', lambda: False)
+        contents = bag.read_topics(path, *args)
+    assert contents.read_by == 'rosbags'
+    return contents
+
+
+def assert_same_series(a, b):
+    assert a.series.keys() == b.series.keys()
+    for topic, series in a.series.items():
+        other = b.series[topic]
+        np.testing.assert_array_equal(series.stamps, other.stamps)
+        np.testing.assert_array_equal(series.values, other.values)
+        assert series.reordered == other.reordered
+        assert series.recorded == other.recorded
+
+
+@pytest.mark.parametrize('bare', [False, True])
+def test_bulk_reader_gives_what_rosbags_gives(tmp_path, monkeypatch, bare):
+    path = big_bag(tmp_path / 'big')
+    if bare:
+        (path,) = path.glob('*.mcap')
+    from rosbags.rosbag2.storage_mcap import McapReader
+    (inner,) = path.glob('*.mcap') if path.is_dir() else (path,)
+    reader = McapReader(inner)
+    reader.open()
+    assert len(reader.chunks) > 1
+    reader.close()
+    contents = bag.read_topics(path, bag.INPUTS)
+    assert contents.read_by == 'bulk'
+    assert_same_series(contents, per_message(monkeypatch, path, bag.INPUTS))
+    rate = contents.series[bag.RATE_TOPIC]
+    assert len(rate.stamps) == 12_000 and np.all(np.diff(rate.stamps) >= 0)
+    # ...and with a topic map, a topic of the same type that is not fed.
+    mapping = bag.parse_topic_map(['speed=/other/float'])
+    assert_same_series(bag.read_topics(path, bag.INPUTS, mapping),
+                       per_message(monkeypatch, path, bag.INPUTS, mapping))
+
+
+@pytest.mark.parametrize('damage', ['another channel', 'twice'])
+def test_bulk_reader_leaves_what_it_does_not_recognise_to_rosbags(
+        tmp_path, monkeypatch, damage):
+    # A message index entry pointing at another channel's record, or at a
+    # record another entry points at: the bulk reader checks each record
+    # and the count, and hands the bag to rosbags (which walks the chunk's
+    # records instead).
+    path = big_bag(tmp_path / 'big')
+    (inner,) = path.glob('*.mcap')
+    from rosbags.rosbag2.storage_mcap import McapReader
+    reader = McapReader(inner)
+    reader.open()
+    indexes = reader.chunks[0].message_index_offsets
+    first, second = (reader.connections[k].id for k in (0, 1))
+    reader.close()
+    raw = bytearray(inner.read_bytes())
+
+    def entry(cid, k):  # where the k-th entry's offset is in the file
+        return indexes[cid] + 15 + 16 * k + 8
+    source = entry(second, 0) if damage == 'another channel' else entry(
+        first, 1)
+    raw[entry(first, 0):entry(first, 0) + 8] = raw[source:source + 8]
+    inner.write_bytes(bytes(raw))
+    contents = bag.read_topics(path, bag.INPUTS)
+    assert contents.read_by == 'rosbags'
+    assert_same_series(contents, per_message(monkeypatch, path, bag.INPUTS))
+
+
+def test_padded_messages_are_read_by_rosbags(tmp_path):
+    # rosbags accepts up to 3 bytes after the double.
+    padded = node_topics()
+    padded['/steering/rate'] = (bag.FLOAT64, [
+        (START + k, bag.float64_cdr(k + 0.5) + b'\x00\x00')
+        for k in range(4)])
+    contents = bag.read_topics(write_raw(tmp_path / 'pad', padded),
+                               bag.INPUTS)
+    assert contents.read_by == 'rosbags'
+    np.testing.assert_array_equal(contents.series[bag.RATE_TOPIC].values,
+                                  [0.5, 1.5, 2.5, 3.5])
+
+
+def test_undecodable_message_is_a_clear_error(tmp_path):
+    topics = node_topics()
+    topics['/steering/rate'] = (bag.FLOAT64, [
+        (START, bag.float64_cdr(1.0)),
+        (START + 1, b'\x00\x07\x00\x00' + struct.pack('<d', 2.0))])
+    with pytest.raises(bag.BagError, match='message 1 of /steering/rate '
+                       r'\(std_msgs/msg/Float64\) cannot be decoded: '
+                       'Invalid or unsupported CDR encapsulation'):
+        bag.read_topics(write_raw(tmp_path / 'xcdr2', topics), bag.INPUTS)
+
+
+@pytest.mark.parametrize('storage', ['mcap', 'sqlite3', 'bare'])
+def test_bulk_writer_writes_rosbags_writer_s_bytes(tmp_path, monkeypatch,
+                                                   storage):
+    # The bulk writer lays out the very bytes that rosbags' Writer writes
+    # one message at a time (so whatever reads those reads these): several
+    # chunks, interleaved topics, equal stamps, an empty topic.
+    rng = np.random.default_rng(9)
+    stamps = START + np.sort(rng.integers(0, 10 ** 9, 30_000))
+    series = [(bag.RATE_TOPIC, stamps, rng.normal(size=len(stamps))),
+              (bag.SPEED_TOPIC, stamps[::7], np.arange(len(stamps[::7]))),
+              (bag.MOMENT_TOPIC, stamps[:0], []),
+              (bag.TORQUE_TOPIC, START + np.arange(0, 10 ** 9, 10 ** 6),
+               np.full(1000, -1.0))]
+    name = 'b.mcap' if storage == 'bare' else 'b'
+    kind = 'mcap' if storage == 'bare' else storage
+    bulk = bag.write_bag(tmp_path / ('bulk-' + name), series, storage=kind,
+                         custom_data={'k': 'v'})
+    with monkeypatch.context() as patch:
+        patch.setattr(bag, 'bulk_rosbags', lambda: False)
+        plain = bag.write_bag(tmp_path / ('plain-' + name), series,
+                              storage=kind, custom_data={'k': 'v'})
+    files = [bulk] if bulk.is_file() else sorted(bulk.iterdir())
+    assert len(files) == (1 if storage == 'bare' else 2)
+    for path in files:
+        twin = plain / path.name if plain.is_dir() else plain
+        assert path.read_bytes() == twin.read_bytes(), path.name
+    if kind == 'mcap':
+        from rosbags.rosbag2.storage_mcap import McapReader
+        reader = McapReader(files[0])
+        reader.open()
+        assert len(reader.chunks) > 1
+        reader.close()
+    contents = bag.read_topics(bulk, bag.INPUTS + bag.OUTPUTS)
+    assert_same_series(contents, per_message(monkeypatch, bulk,
+                                             bag.INPUTS + bag.OUTPUTS))
+    for topic, stamps, values in series:
+        if len(stamps):
+            np.testing.assert_array_equal(contents.series[topic].stamps,
+                                          stamps)
+            np.testing.assert_array_equal(contents.series[topic].values,
+                                          values)
+
+
+def test_sqlite3_is_read_by_rosbags(tmp_path):
+    contents = bag.read_topics(write_raw(tmp_path / 's', node_topics(),
+                                         'sqlite3'), bag.INPUTS)
+    assert contents.read_by == 'rosbags'
+    np.testing.assert_array_equal(contents.series[bag.SPEED_TOPIC].values,
+                                  0.01 * np.arange(5))
 
 
 @pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
@@ -310,6 +523,9 @@ def test_split_bag_with_overlapping_files_is_sorted(tmp_path):
 
 
 def test_write_refuses_to_overwrite(tmp_path):
+    with pytest.raises(bag.BagError, match='before 1970'):
+        bag.write_bag(tmp_path / 'neg', [(bag.RATE_TOPIC, [-1], [1.0])])
+    assert not list(tmp_path.iterdir())
     series = [(bag.RATE_TOPIC, [START], [1.0])]
     bag.write_bag(tmp_path / 'b', series)
     with pytest.raises(bag.BagError, match='exists already'):

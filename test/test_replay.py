@@ -17,12 +17,16 @@ Offline replay: the node's loop over a bag, checked against the model.
 
 Tolerances: offline replay equals a hand-driven FeedbackLoop exactly
 (same code path), and a direct SteeringMomentModel run with the same held
-inputs to 1e-3 N m (float rounding of epoch seconds only).  Against the
+inputs to 1e-9 N m (the loop's times are seconds since the first message,
+so a 1 ms tick spans 1 ms to the nanosecond; at epoch seconds the spans
+were 0.24 us off and the difference up to 8e-5 N m).  Against the
 continuous solution of eq 27 (a 20 us midpoint-rule exact-flow run) it is
 within 0.5 % of M_f,lim: the loop holds each 1 kHz sample over the
 millisecond before it, a 0.5 ms lag.
 """
 
+import collections
+import dataclasses
 import hashlib
 import math
 import os
@@ -76,7 +80,8 @@ def test_shipped_yaml_is_the_node_default():
 def test_replay_is_the_loop_driven_by_hand(tmp_path):
     # Inputs at different, jittered rates; ticks at 1 kHz from the first
     # message.  Reference: every message and tick sorted by time, a tick
-    # after the messages of its own instant.
+    # after the messages of its own instant, at seconds since the first
+    # message (as the node's clock counts from its first reading).
     rng = np.random.default_rng(7)
 
     def jittered(rate_hz, scale):
@@ -103,15 +108,31 @@ def test_replay_is_the_loop_driven_by_hand(tmp_path):
     torque, moment = [], []
     for stamp, is_tick, kind, value in sorted(events, key=lambda e: e[:2]):
         if is_tick:
-            tick = loop.tick(stamp * 1e-9)
+            tick = loop.tick((stamp - start) * 1e-9)
             torque.append(tick.torque)
             moment.append(tick.moment)
         else:
-            feed[kind](value, stamp * 1e-9)
+            feed[kind](value, (stamp - start) * 1e-9)
     np.testing.assert_array_equal(result.stamps, tick_times)
     np.testing.assert_array_equal(result.moment, moment)
     np.testing.assert_array_equal(result.torque, torque)
     assert np.max(np.abs(result.moment)) > 1.0  # it did steer
+
+
+def test_tick_results_as_dataclass_or_named_tuple():
+    fields = ('torque', 'moment', 'steer_rate', 'speed', 'rate_source',
+              'fade', 'saturated', 'stale', 'substeps')
+    named = collections.namedtuple('Named', fields)
+    frozen = dataclasses.make_dataclass('Frozen', fields, frozen=True)
+    loop = FeedbackLoop(TIRE, CONFIG)
+    ticks = [loop.tick(t * 1e-3) for t in range(3)]
+    columns = [{name: values.tolist() for name, values in
+                replay._columns([kind(*(getattr(r, f) for f in fields))
+                                 for r in ticks]).items()}
+               for kind in (named, frozen)]
+    assert columns[0] == columns[1]
+    assert columns[0]['rate_source'] == [replay.RATE_SOURCES.index('none')] * 3
+    assert columns[0]['moment'] == [r.moment for r in ticks]
 
 
 def held_model_run(spec, count):
@@ -148,7 +169,7 @@ def test_offline_moment_is_the_model_s(results, name):
     assert len(result.stamps) == round(spec.duration * 1000) + 1
     np.testing.assert_array_equal(np.diff(result.stamps), 1_000_000)
     held = held_model_run(spec, len(result.stamps))
-    assert np.max(np.abs(result.moment - held)) < 1e-3
+    assert np.max(np.abs(result.moment - held)) < 1e-9
     reference = continuous_run(spec, len(result.stamps))
     assert np.max(np.abs(result.moment - reference)) < 0.005 * LIMIT
 
