@@ -51,14 +51,10 @@ import sys
 import tempfile
 
 import numpy as np
+from steer_feedback.topics import ANGLE_TOPIC, MOMENT_TOPIC, RATE_TOPIC
+from steer_feedback.topics import SPEED_TOPIC, TORQUE_TOPIC
 
 FLOAT64 = 'std_msgs/msg/Float64'
-# The node's topics (node.py), here without importing rclpy.
-ANGLE_TOPIC = 'steering/angle'
-RATE_TOPIC = 'steering/rate'
-SPEED_TOPIC = 'wheel/speed'
-TORQUE_TOPIC = 'steering/feedback_torque'
-MOMENT_TOPIC = 'steering/contact_patch_moment'
 INPUTS = (ANGLE_TOPIC, RATE_TOPIC, SPEED_TOPIC)  # kind 0, 1, 2
 OUTPUTS = (TORQUE_TOPIC, MOMENT_TOPIC)
 SHORT_NAMES = {'angle': ANGLE_TOPIC, 'rate': RATE_TOPIC,

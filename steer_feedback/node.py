@@ -45,11 +45,10 @@ from std_srvs.srv import SetBool, Trigger
 
 from steer_feedback.feedback import ANGLE, FeedbackLoop, RATE, SPEED
 from steer_feedback.parameters import PARAMETERS, settings_from
+from steer_feedback.topics import ANGLE_TOPIC, MOMENT_TOPIC, RATE_TOPIC
+from steer_feedback.topics import SPEED_TOPIC, TORQUE_TOPIC
 
-INPUT_TOPICS = {ANGLE: 'steering/angle', RATE: 'steering/rate',
-                SPEED: 'wheel/speed'}
-TORQUE_TOPIC = 'steering/feedback_torque'
-MOMENT_TOPIC = 'steering/contact_patch_moment'
+INPUT_TOPICS = {ANGLE: ANGLE_TOPIC, RATE: RATE_TOPIC, SPEED: SPEED_TOPIC}
 
 
 def _descriptor(name, spec):

@@ -1,0 +1,25 @@
+# Copyright 2026 The steer_feedback authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The node's topic names, relative so that they namespace and remap.
+
+Without ROS imports, so that the bag tools share them with the node.
+"""
+
+ANGLE_TOPIC = 'steering/angle'  # std_msgs/Float64, road-wheel angle [rad]
+RATE_TOPIC = 'steering/rate'  # std_msgs/Float64, steer rate [rad/s]
+SPEED_TOPIC = 'wheel/speed'  # std_msgs/Float64, rolling speed [m/s]
+TORQUE_TOPIC = 'steering/feedback_torque'  # std_msgs/Float64 [N m]
+MOMENT_TOPIC = 'steering/contact_patch_moment'  # std_msgs/Float64 [N m]
