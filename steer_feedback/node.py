@@ -113,8 +113,7 @@ class SteerFeedbackNode(Node):
         # Diagnostics on the steady clock: they report even when a
         # simulated /clock stops.
         self._diag_timer = self.create_timer(
-            1.0, self._publish_diagnostics,
-            clock=Clock(clock_type=ClockType.STEADY_TIME))
+            1.0, self._publish_diagnostics, clock=self._steady)
         patch = self.loop.model.patch
         self.get_logger().info(
             f'contact patch a = {patch.half_length:.4f} m, '
