@@ -178,7 +178,7 @@ class FeedbackLoop:
     def on_angle(self, value, now):
         """Take the road-wheel steer angle [rad]; None or why rejected."""
         reason = self._accept(ANGLE, value, now, self.config.max_angle)
-        if reason is None:
+        if reason is None and self.config.rate_source != 'topic':
             self._derive_rate(float(value), now)
         return reason
 
