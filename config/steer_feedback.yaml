@@ -27,10 +27,22 @@
       max_angle: 1.0               # rad
       max_rate: 10.0               # rad/s
       max_speed: 100.0             # m/s (wheel speed and odometry)
-      max_yaw_rate: 10.0           # rad/s (odometry)
+      max_yaw_rate: 10.0           # rad/s (odometry, twist)
+      # where each quantity comes from: auto (the source heard first,
+      # while it is heard; two at once are a warning) or pinned
+      steer_source: auto           # auto | topic | joint_state
+      speed_source: auto           # auto | topic | odometry | twist
+      motion_source: auto          # auto | odometry | twist
+      steering_joint: steering_joint    # joint in steering/joint_states
+      steering_joint_angle: road_wheel  # road_wheel | hand_wheel
+      hand_wheel_joint: hand_wheel      # joint in handwheel/joint_states
+      max_hand_wheel_angle: 12.566370614359172  # rad, 2 turns
+      max_hand_wheel_rate: 60.0    # rad/s
     model:
       aligning: true               # the tire at speed; false: paper only
       combined_friction: true      # side force shrinks M_f,lim
+      steering_system: true        # two tires to the hand wheel; false:
+                                   # one tire's moment x output.gain
     vehicle:                       # single-track model, a small car
       slip_source: auto            # auto | odometry | model
       front_axle_distance: 1.0235  # m, centre of mass to front axle
@@ -38,12 +50,43 @@
       mass: 685.0                  # kg
       yaw_inertia: 972.0           # kg m^2
       rear_tire_file: ''           # '': tire.property_file
+    axle:                          # the steered axle, a small car on
+                                   # Table I's tires (docs/steering_system.md)
+      track_width: 1.42            # m, Toyota Aygo 2005-09 (car-param.com)
+      ackermann_percentage: 60.0   # %, assumed
+      caster_angle: 0.03490658503988659  # rad, 2 deg (sources.md: 1.7-2)
+      kingpin_inclination: 0.29670597283903605  # rad, 17 deg (sources.md)
+      scrub_radius: 0.010          # m (sources.md: -3 to 19 mm)
+      wheel_radius: 0.2381         # m, D/2 less eq 1's deflection
+      cg_height: 0.50              # m, assumed
+      front_roll_stiffness_share: 0.6  # assumed, = front weight share
     steering:
       mechanical_trail: 0.0083     # m, 0.2381 m x tan(2 deg caster)
+      ratio:                       # hand-wheel / mean road-wheel angle
+        hand_wheel_angles: [0.0]   # rad; one value: a constant ratio
+        ratios: [15.2]             # median of commaai/opendbc steerRatio
+      efficiency: 1.0              # backward; losses in the friction
+      friction_torque: 0.5         # N m at the hand wheel, assumed
+      friction_smoothing_rate: 0.05  # rad/s, assumed
+      damping: 0.05                # N m s/rad (sources.md: 0.02-0.1)
+      hand_wheel_angle_limit: 8.79645943005142  # rad, 1.4 turns each way
+      end_stop_stiffness: 50.0     # N m/rad, assumed
+      end_stop_damping: 2.8        # N m s/rad, critical with 0.04 kg m^2
+      assist:                      # power assist, off: steer-by-wire feel
+        enabled: false
+        hand_wheel_torques: [0.0, 1.0, 2.0, 4.0, 6.0]  # N m, the driver's
+        vehicle_speeds: [0.0, 10.0, 30.0]              # m/s, one row each
+        torques: [0.0, 3.0, 6.0, 12.0, 18.0,           # N m, factor 3 at
+                  0.0, 2.0, 4.0, 8.0, 12.0,            # rest (CarMaker),
+                  0.0, 1.0, 2.0, 4.0, 6.0]             # 1 at 30 m/s
     output:
-      gain: 0.1                    # wheel N m per contact-patch N m
+      gain: 1.0                    # feel scale: N m out per hand-wheel N m
       max_torque: 5.0              # N m, both signs
       hard_max_torque: 10.0        # N m, device rating, start-up only
       slew_rate: 200.0             # N m/s
       max_step: 1.0                # N m per tick, however long the tick
       fade_time: 0.2               # s
+      device_rated_torque: 10.0    # N m that steering/feedback_effort = 1
+      invert: false                # effort negated: device positive CW
+      left_wheel_frame: front_left_wheel    # frame of tire/front_left/wrench
+      right_wheel_frame: front_right_wheel  # frame of tire/front_right/wrench

@@ -227,6 +227,10 @@ def test_the_readme_table_lists_every_parameter_with_its_default():
             assert written == str(spec.default).lower(), name
         elif isinstance(spec.default, str):
             assert written == (spec.default or "''"), name
+        elif isinstance(spec.default, tuple):
+            values = tuple(float(x) for x in
+                           written.strip('[]').split(','))
+            assert values == spec.default, name
         else:
             assert float(written) == spec.default, name
 
@@ -246,7 +250,10 @@ def gain_file(tmp_path, section, gain=0.5):
 
 
 def test_the_shipped_file_gives_the_defaults():
-    assert load_params_file(PARAMS) == DEFAULTS
+    values = load_params_file(PARAMS)
+    # a YAML list is a double array; the table keeps tuples
+    assert {name: tuple(value) if isinstance(value, list) else value
+            for name, value in values.items()} == DEFAULTS
 
 
 @pytest.mark.parametrize('section, namespace', [

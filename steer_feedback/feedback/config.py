@@ -21,21 +21,45 @@ stage's tire files are read (once per path, see tire_files) and checked
 with the vehicle they drive when a FeedbackConfig is built, so a setting
 that names an unusable file is refused like a value out of range; the
 tires read and the vehicle's parameters are kept in it (``front_tire``,
-``rear_tire``, ``vehicle``).
+``rear_tire``, ``vehicle``), and so are the steered axle's geometry and
+the steering system's parameters built from its fields (``axle_geometry``,
+``steering``), checked as a whole: a ratio or assist table that is not
+monotone is refused naming its field.
 """
 
 from dataclasses import dataclass, field
 import math
+from typing import Optional
 
 from steer_feedback.feedback.tire_files import load_tire, SHIPPED_TIRE
+from steer_feedback.model import AssistMap, AxleGeometry, quantity
 from steer_feedback.model import check_fields, choice, ParameterError
-from steer_feedback.model import quantity, VehicleModel, VehicleParameters
-from steer_feedback.model.quantities import escape, flag, literal, text
+from steer_feedback.model import SteeringSystemParameters, VehicleModel
+from steer_feedback.model import VehicleParameters
+from steer_feedback.model.quantities import escape, flag, literal, numbers
+from steer_feedback.model.quantities import text
 
 # The configurable steer rate sources (input.rate_source).
 RATE_SOURCES = ('auto', 'topic', 'angle')
 # Where the steered wheel's slip comes from (vehicle.slip_source).
 SLIP_SOURCES = ('auto', 'odometry', 'model')
+# The pinnable sources of the steer angle and rate, of the speed and of
+# the measured vehicle motion (sources.QUANTITIES has them all).
+STEER_SOURCES = ('auto', 'topic', 'joint_state')
+SPEED_SOURCES = ('auto', 'topic', 'odometry', 'twist')
+MOTION_SOURCES = ('auto', 'odometry', 'twist')
+# What the configured steering joint's position is.
+JOINT_ANGLES = ('road_wheel', 'hand_wheel')
+_DEG = math.pi / 180.0
+_AXLE = AxleGeometry()
+_GEAR = SteeringSystemParameters()
+# The power-assist map shipped (off by default): assist factor 3 at
+# standstill, as CarMaker's default steering model [sources.md], falling
+# to 2 at 10 m/s and 1 at 30 m/s (assumed: a speed-sensitive EPS).
+_ASSIST_TORQUES = (0.0, 1.0, 2.0, 4.0, 6.0)
+_ASSIST_SPEEDS = (0.0, 10.0, 30.0)
+_ASSIST = tuple(factor * torque for factor in (3.0, 2.0, 1.0)
+                for torque in _ASSIST_TORQUES)
 # The default vehicle: VehicleParameters' small car (its docstring).
 _CAR = VehicleParameters()
 _CHECKED = {}  # (tire paths, vehicle, relaxation length) -> None or error
@@ -68,8 +92,9 @@ class FeedbackConfig:
     max_rate: float = quantity(10.0, 'rad/s', 1.0e-3, 1000.0)
     # m/s, |speed| accepted (360 km/h)
     max_speed: float = quantity(100.0, 'm/s', 0.1, 1000.0)
-    # torque at the wheel per N m of moment
-    gain: float = quantity(0.1, 'N m per N m', 0.0, 100.0)
+    # the feel scale: published torque per N m of the hand-wheel torque
+    # (of the moment about the steering axis without steering_system)
+    gain: float = quantity(1.0, 'N m per N m', 0.0, 100.0)
     # N m, run-time clamp of both signs, at most hard_max_torque
     max_torque: float = quantity(5.0, 'N m', 0.0, 1000.0)
     # N m, the device rating; start-up only
@@ -107,11 +132,101 @@ class FeedbackConfig:
     # m, the contact patch centre behind the steering axis's ground point:
     # loaded radius 0.2381 m x tan(2 deg caster) (model.AxleGeometry)
     mechanical_trail: float = quantity(0.0083, 'm', -0.1, 0.1)
+    # -- the steered axle and the steering system (docs/steering_system.md)
+    # two front tires, the kingpin geometry and the steering system: the
+    # torque is the hand-wheel torque; False: one tire's moment x gain
+    steering_system: bool = flag(True)
+    # m, between the front contact-patch centres (model.AxleGeometry)
+    track_width: float = quantity(_AXLE.track_width, 'm', 0.1, 5.0)
+    # %, 0 parallel steer, 100 true Ackermann
+    ackermann_percentage: float = quantity(_AXLE.ackermann_percentage, '%',
+                                           -100.0, 200.0)
+    # rad, steering axis tilt in side view, top rearward positive
+    caster_angle: float = quantity(_AXLE.caster_angle, 'rad', -0.5, 0.5)
+    # rad, steering axis tilt in front view, top inboard positive
+    kingpin_inclination: float = quantity(_AXLE.kingpin_inclination, 'rad',
+                                          -0.75, 0.75)
+    # m, contact-patch centre outboard of the axis's ground point
+    scrub_radius: float = quantity(_AXLE.scrub_radius, 'm', -0.2, 0.2)
+    # m, loaded radius of the front tires
+    wheel_radius: float = quantity(_AXLE.wheel_radius, 'm', 0.05, 2.0)
+    # m, centre of gravity above the ground (lateral load transfer)
+    cg_height: float = quantity(_AXLE.cg_height, 'm', 0.01, 5.0)
+    # front axle's share of the roll stiffness (of the load transfer)
+    front_roll_stiffness_share: float = quantity(
+        _AXLE.front_roll_stiffness_share, '', 0.0, 1.0)
+    # rad, hand-wheel angles of the steering ratio table (one: constant)
+    ratio_hand_wheel_angles: tuple = numbers((0.0,), 'rad', -50.0, 50.0)
+    # hand-wheel angle / mean road-wheel angle at those angles
+    steering_ratios: tuple = numbers((_GEAR.steering_ratio,), '', 1.0,
+                                     100.0)
+    # backward efficiency of the steering gear
+    steering_efficiency: float = quantity(_GEAR.efficiency, '', 0.01, 1.0)
+    # the power-assist map below acts; False: no assist (steer-by-wire)
+    assist: bool = flag(False)
+    # N m, the driver's torques of the assist map, from 0, increasing
+    assist_hand_wheel_torques: tuple = numbers(_ASSIST_TORQUES, 'N m', 0.0,
+                                               1000.0)
+    # m/s, the speeds of the assist map's rows, increasing
+    assist_vehicle_speeds: tuple = numbers(_ASSIST_SPEEDS, 'm/s', 0.0,
+                                           1000.0)
+    # N m, the assist, one row per speed (row after row)
+    assist_torques: tuple = numbers(_ASSIST, 'N m', 0.0, 1.0e4)
+    # N m, Coulomb friction at the hand wheel (smoothed)
+    friction_torque: float = quantity(_GEAR.friction_torque, 'N m', 0.0,
+                                      100.0)
+    # rad/s, hand-wheel rate where the friction reaches tanh(1) of it
+    friction_smoothing_rate: float = quantity(_GEAR.friction_smoothing_rate,
+                                              'rad/s', 1.0e-4, 10.0)
+    # N m s/rad, viscous damping at the hand wheel
+    steering_damping: float = quantity(_GEAR.damping, 'N m s/rad', 0.0,
+                                       100.0)
+    # rad, hand-wheel angle of the end stops, either way
+    hand_wheel_angle_limit: float = quantity(_GEAR.hand_wheel_angle_limit,
+                                             'rad', 0.1, 100.0)
+    # N m/rad, beyond the end stop
+    end_stop_stiffness: float = quantity(_GEAR.end_stop_stiffness,
+                                         'N m/rad', 0.0, 1.0e5)
+    # N m s/rad, beyond the end stop
+    end_stop_damping: float = quantity(_GEAR.end_stop_damping, 'N m s/rad',
+                                       0.0, 1.0e4)
+    # -- where the inputs come from (sources.py) --
+    # 'auto' or the pinned source of the steer angle and rate
+    steer_source: str = choice('auto', STEER_SOURCES)
+    # 'auto' or the pinned source of the rolling speed
+    speed_source: str = choice('auto', SPEED_SOURCES)
+    # 'auto' or the pinned source of the measured vehicle motion
+    motion_source: str = choice('auto', MOTION_SOURCES)
+    # joint of steering/joint_states that is the steering
+    steering_joint: str = text('steering_joint')
+    # what that joint's position is: 'road_wheel' or 'hand_wheel' angle
+    steering_joint_angle: str = choice('road_wheel', JOINT_ANGLES)
+    # joint of handwheel/joint_states that is the device's wheel
+    hand_wheel_joint: str = text('hand_wheel')
+    # rad, |hand-wheel angle| accepted from the device (two turns)
+    max_hand_wheel_angle: float = quantity(4.0 * math.pi, 'rad', 0.01,
+                                           1000.0)
+    # rad/s, |hand-wheel rate| accepted from the device
+    max_hand_wheel_rate: float = quantity(60.0, 'rad/s', 0.01, 1.0e4)
+    # -- the device --
+    # N m, the torque that is an effort of 1 (steering/feedback_effort)
+    device_rated_torque: float = quantity(10.0, 'N m', 0.001, 1000.0)
+    # the effort is negated: for a device whose positive is clockwise
+    invert: bool = flag(False)
+    # frame_id of tire/front_left/wrench and tire/front_right/wrench
+    left_wheel_frame: str = text('front_left_wheel')
+    right_wheel_frame: str = text('front_right_wheel')
     # Read and checked in __post_init__: the tires and the vehicle.
     front_tire: object = field(init=False, repr=False, compare=False)
     rear_tire: object = field(init=False, repr=False, compare=False)
     vehicle: VehicleParameters = field(init=False, repr=False,
                                        compare=False)
+    # Built in __post_init__ (static_front_axle_load: the stage sets it
+    # from the tire's vertical load).
+    axle_geometry: AxleGeometry = field(init=False, repr=False,
+                                        compare=False)
+    steering: SteeringSystemParameters = field(init=False, repr=False,
+                                               compare=False)
 
     def __post_init__(self):
         check_fields(self)
@@ -134,6 +249,94 @@ class FeedbackConfig:
         object.__setattr__(self, 'front_tire', front)
         object.__setattr__(self, 'rear_tire', rear)
         object.__setattr__(self, 'vehicle', vehicle)
+        for name in ('ratio_hand_wheel_angles', 'steering_ratios',
+                     'assist_hand_wheel_torques', 'assist_vehicle_speeds',
+                     'assist_torques'):
+            object.__setattr__(self, name,
+                               tuple(float(x) for x in getattr(self, name)))
+        object.__setattr__(self, 'axle_geometry', _axle_geometry(self))
+        object.__setattr__(self, 'steering', _steering(self))
+
+
+def _refused(name, value, error):
+    """Return a ParameterError naming a field, with a model's reason."""
+    return ParameterError(name, value, f'{{field}} = {literal(value)} is '
+                          f'refused: {escape(str(error))}')
+
+
+def _axle_geometry(config):
+    """Return the steered axle of config, at the vehicle's weight split."""
+    wheelbase = config.front_axle_distance + config.rear_axle_distance
+    try:
+        return AxleGeometry(
+            wheelbase=wheelbase, track_width=config.track_width,
+            ackermann_percentage=config.ackermann_percentage,
+            caster_angle=config.caster_angle,
+            kingpin_inclination=config.kingpin_inclination,
+            scrub_radius=config.scrub_radius,
+            wheel_radius=config.wheel_radius,
+            mechanical_trail=config.mechanical_trail,
+            cg_height=config.cg_height,
+            front_weight_fraction=config.rear_axle_distance / wheelbase,
+            front_roll_stiffness_share=config.front_roll_stiffness_share)
+    except ValueError as error:  # scrub or trail longer than the radius
+        name = str(error).split(' ', 1)[0]
+        name = name if name in ('scrub_radius', 'mechanical_trail') else (
+            'wheel_radius')
+        raise _refused(name, getattr(config, name), error) from None
+
+
+def _ratio(config):
+    """Return the ratio: a number, or the table's (angle, ratio) pairs."""
+    angles, ratios = config.ratio_hand_wheel_angles, config.steering_ratios
+    if len(angles) != len(ratios):
+        raise ParameterError(
+            'steering_ratios', ratios, f'{{field}} holds {len(ratios)} '
+            f'ratios for {len(angles)} angles in {{other}}: one each',
+            'ratio_hand_wheel_angles')
+    return ratios[0] if len(ratios) == 1 else tuple(zip(angles, ratios))
+
+
+def _assist_map(config) -> Optional[AssistMap]:
+    if not config.assist:
+        return None
+    torques = config.assist_hand_wheel_torques
+    speeds = config.assist_vehicle_speeds
+    values = config.assist_torques
+    if len(values) != len(torques) * len(speeds):
+        raise ParameterError(
+            'assist_torques', values, f'{{field}} holds {len(values)} '
+            f'torques: one per speed and driver torque, {len(speeds)} x '
+            f'{len(torques)} = {len(speeds) * len(torques)}, row after row')
+    rows = tuple(values[i:i + len(torques)]
+                 for i in range(0, len(values), len(torques)))
+    try:
+        return AssistMap(torques, speeds, rows)
+    except ValueError as error:
+        name = {'hand_wheel_torques': 'assist_hand_wheel_torques',
+                'vehicle_speeds': 'assist_vehicle_speeds'}.get(
+            str(error).split(' ', 1)[0], 'assist_torques')
+        raise _refused(name, getattr(config, name), error) from None
+
+
+def _steering(config):
+    """Return the SteeringSystemParameters of config, checked as a whole."""
+    ratio = _ratio(config)
+    assist_map = _assist_map(config)
+    try:
+        return SteeringSystemParameters(
+            steering_ratio=ratio, efficiency=config.steering_efficiency,
+            assist_map=assist_map, friction_torque=config.friction_torque,
+            friction_smoothing_rate=config.friction_smoothing_rate,
+            damping=config.steering_damping,
+            hand_wheel_angle_limit=config.hand_wheel_angle_limit,
+            end_stop_stiffness=config.end_stop_stiffness,
+            end_stop_damping=config.end_stop_damping)
+    except ValueError as error:  # the ratio table
+        name = ('steering_ratios' if len(config.steering_ratios) == 1
+                else 'ratio_hand_wheel_angles'
+                if 'increasing' in str(error) else 'steering_ratios')
+        raise _refused(name, getattr(config, name), error) from None
 
 
 def _tire(config, name, path):

@@ -22,13 +22,19 @@ clock the caller uses (the node's ROS clock, or a bag's time base).
 A tick is four steps, in the spirit of Chrono's Synchronize / Advance:
   inputs.sample_inputs       rate source, interval means, staleness
   integration.integrate      exact contact-patch sub-steps over the interval
-  road_wheel.RoadWheel       the tire at speed (config.aligning): slip,
-                             Magic Formula forces, combined friction, the
-                             moment about the steering axis
-  output.shape_output        gain, clamp, fade, slew, hard clamp
+  front_axle.FrontAxle       (config.steering_system, the default) the two
+                             front tires: slips, loads, Magic Formula forces
+                             (config.aligning), combined friction, the
+                             steering axes and the steering system: the
+                             hand-wheel torque
+  or road_wheel.RoadWheel    (steering_system False) one steered tire at
+                             speed: its moment about the steering axis
+  output.shape_output        gain, clamp, fade, slew, hard clamp; the effort
 and the loop holds the state between them (the models, the inputs, the
-torque sent and the fade).  With config.aligning False the third step is
-skipped and the loop is the paper's alone.
+torque sent and the fade).  With config.steering_system and
+config.aligning both False the third step is skipped and the loop is the
+paper's alone.  Each message passes sources.SourceArbiter first: a
+quantity is fed by one of its sources at a time.
 """
 
 from dataclasses import replace
@@ -36,14 +42,23 @@ import math
 from typing import NamedTuple
 
 from steer_feedback.feedback.config import FeedbackConfig
+from steer_feedback.feedback.front_axle import FrontAxle
 from steer_feedback.feedback.inputs import (ANGLE, AngleRate, InputState,
                                             ODOMETRY, OdometryState, RATE,
-                                            sample_inputs, SPEED)
+                                            refusal, sample_inputs, SPEED)
 from steer_feedback.feedback.integration import capped_substeps, integrate
-from steer_feedback.feedback.output import fade_out_torque, shape_output
+from steer_feedback.feedback.output import (effort, fade_out_torque,
+                                            shape_output)
 from steer_feedback.feedback.road_wheel import RoadWheel
+from steer_feedback.feedback.sources import (HAND_WHEEL, MOTION,
+                                             SourceArbiter, SPEED as
+                                             SPEED_QUANTITY, STEER)
 from steer_feedback.model import ParameterError, SteeringMomentModel
 from steer_feedback.model import TireParameters
+
+# The names of the further inputs' states (FeedbackLoop.inputs).
+TWIST, HAND_WHEEL_ANGLE, HAND_WHEEL_RATE = ('twist', 'hand_wheel_angle',
+                                            'hand_wheel_rate')
 
 
 class TickResult(NamedTuple):
@@ -66,6 +81,18 @@ class TickResult(NamedTuple):
     aligning_moment: float = 0.0  # N m, its Magic Formula M_z, z up
     slip_angle: float = 0.0  # rad, its transient slip angle (ISO-W)
     slip_source: str = 'none'  # one of REPORTED_SLIP_SOURCES
+    # torque / output.device_rated_torque in [-1, 1], negated by
+    # output.invert: what steering/feedback_effort carries
+    effort: float = 0.0
+    # config.steering_system: the model.HandWheelTorque (total and parts,
+    # before gain and limits) and the hand wheel's motion it used; the
+    # tires as front_axle.TireReport.  None without steering_system.
+    hand_wheel: object = None
+    hand_wheel_angle: float = 0.0  # rad
+    hand_wheel_rate: float = 0.0  # rad/s
+    hand_wheel_source: str = 'none'  # 'device', 'road_wheel' or 'none'
+    left: object = None
+    right: object = None
 
 
 def _stage_settings(config):
@@ -80,13 +107,22 @@ class FeedbackLoop:
 
     def __init__(self, tire: TireParameters = None,
                  config: FeedbackConfig = None):
-        self.model = SteeringMomentModel(tire)
+        self.model = SteeringMomentModel(tire)  # the left front tire's
+        self.right_model = SteeringMomentModel(self.model.tire)
         self.inputs = {ANGLE: InputState(), RATE: InputState(),
-                       SPEED: InputState(), ODOMETRY: OdometryState()}
+                       SPEED: InputState(), ODOMETRY: OdometryState(),
+                       TWIST: OdometryState(),
+                       HAND_WHEEL_ANGLE: InputState(),
+                       HAND_WHEEL_RATE: InputState()}
         self._angle, self._rate, self._speed, self._odometry = (
             self.inputs[ANGLE], self.inputs[RATE], self.inputs[SPEED],
             self.inputs[ODOMETRY])
-        self.config = self.road_wheel = None
+        self._twist = self.inputs[TWIST]
+        self._hand_angle = self.inputs[HAND_WHEEL_ANGLE]
+        self._hand_rate = self.inputs[HAND_WHEEL_RATE]
+        self._hand_angle_rate = AngleRate()
+        self._arbiter = SourceArbiter()
+        self.config = self.road_wheel = self.axle = None
         self._steer_angle = 0.0  # rad, the angle the slip was driven with
         self._configure(config if config is not None else FeedbackConfig())
         self._angle_rate = AngleRate()
@@ -106,7 +142,9 @@ class FeedbackLoop:
     def set_tire(self, tire: TireParameters):
         """Take new tire or road parameters at the next step boundary."""
         self.model.set_tire(tire)
+        self.right_model.set_tire(tire)
         self.road_wheel.configure(self.config, self.model.tire)
+        self.axle.configure(self.config, self.model.tire)
 
     def set_config(self, config: FeedbackConfig):
         """Take new settings; hard_max_torque is fixed at construction."""
@@ -122,15 +160,32 @@ class FeedbackLoop:
         self._angle.configure(config.max_angle, timeout)
         self._rate.configure(config.max_rate, timeout)
         self._speed.configure(config.max_speed, timeout)
-        self._odometry.configure(config.max_speed, timeout)
-        self._odometry.yaw_rate_limit = config.max_yaw_rate
+        for motion in (self._odometry, self._twist):
+            motion.configure(config.max_speed, timeout)
+            motion.yaw_rate_limit = config.max_yaw_rate
+        self._hand_angle.configure(config.max_hand_wheel_angle, timeout)
+        self._hand_rate.configure(config.max_hand_wheel_rate, timeout)
+        self._arbiter.configure({STEER: config.steer_source,
+                                 SPEED_QUANTITY: config.speed_source,
+                                 MOTION: config.motion_source}, timeout)
         if self.road_wheel is None:
             self.road_wheel = RoadWheel(config, self.model.tire)
-        elif _stage_settings(config) != _stage_settings(old):
-            self.road_wheel.configure(config, self.model.tire)
+            self.axle = FrontAxle(config, self.model.tire)
+        else:
+            if _stage_settings(config) != _stage_settings(old):
+                self.road_wheel.configure(config, self.model.tire)
+            if config != old:
+                self.axle.configure(config, self.model.tire)
         if old is not None and config.aligning and not old.aligning:
             self.road_wheel.reset()  # switched on: from a relaxed tire
-        if not (config.aligning and config.combined_friction):
+        if old is not None and (config.steering_system
+                                != old.steering_system):
+            # from relaxed tires: the two patches start alike
+            self.model.reset()
+            self.right_model.reset()
+            self.axle.reset()
+        if not (config.steering_system or (config.aligning
+                                           and config.combined_friction)):
             self.model.set_limit_scale(1.0)
 
     def update_config(self, **changes):
@@ -140,6 +195,11 @@ class FeedbackLoop:
     # -- inputs ----------------------------------------------------------
     def on_angle(self, value, now):
         """Take the road-wheel steer angle [rad]; None or why rejected."""
+        if not self._arbiter.admit(STEER, 'topic', now):
+            return None  # another source is in use: counted as ignored
+        return self._take_angle(value, now)
+
+    def _take_angle(self, value, now):
         reason = self._angle.accept(value, now)
         cfg = self.config
         if reason is None and cfg.rate_source != 'topic':
@@ -150,11 +210,76 @@ class FeedbackLoop:
 
     def on_rate(self, value, now):
         """Take the road-wheel steer rate [rad/s]; None or why rejected."""
+        if not self._arbiter.admit(STEER, 'topic', now):
+            return None
         return self._rate.accept(value, now)
+
+    def on_steering_joint(self, position, velocity, now):
+        """
+        Take the steering joint of a JointState; None or why rejected.
+
+        position [rad] (and velocity [rad/s], or None when the message has
+        none: the rate is then derived from the angle) is the road-wheel
+        angle, or with config.steering_joint_angle 'hand_wheel' the
+        hand-wheel angle, taken to the road wheels through the ratio.
+        """
+        if not self._arbiter.admit(STEER, 'joint_state', now):
+            return None
+        cfg = self.config
+        if cfg.steering_joint_angle == 'hand_wheel':
+            reason = refusal(position, cfg.max_hand_wheel_angle) or (
+                None if velocity is None
+                else refusal(velocity, cfg.max_hand_wheel_rate))
+            if reason is not None:
+                self._angle.rejected[reason] = (
+                    self._angle.rejected.get(reason, 0) + 1)
+                return reason
+            system = self.axle.system
+            if velocity is not None:
+                velocity = velocity * system.angle_gain(position)
+            position = system.road_wheel_angle(position)
+        if velocity is not None:
+            reason = refusal(velocity, cfg.max_rate)
+            if reason is not None:
+                self._rate.rejected[reason] = (
+                    self._rate.rejected.get(reason, 0) + 1)
+                return reason
+        reason = self._take_angle(position, now)
+        if reason is None and velocity is not None:
+            reason = self._rate.accept(velocity, now)
+        return reason
 
     def on_speed(self, value, now):
         """Take the rolling speed [m/s], negative reversing; None or why."""
+        if not self._arbiter.admit(SPEED_QUANTITY, 'topic', now):
+            return None
         return self._speed.accept(value, now)
+
+    def on_hand_wheel(self, position, velocity, now):
+        """
+        Take the device's hand-wheel angle [rad] and rate [rad/s] or None.
+
+        Positive to the left (counter-clockwise as the driver sees it).
+        While it is fresh the friction, damping and end stops act on this
+        motion; without it, on the road wheels' through the ratio.
+        """
+        self._arbiter.admit(HAND_WHEEL, 'joint_state', now)
+        if velocity is not None:
+            reason = refusal(velocity, self.config.max_hand_wheel_rate)
+            if reason is not None:
+                rejected = self._hand_rate.rejected
+                rejected[reason] = rejected.get(reason, 0) + 1
+                return reason
+        reason = self._hand_angle.accept(position, now)
+        if reason is not None:
+            return reason
+        if velocity is None:
+            self._hand_angle_rate.update(
+                self._hand_angle.value, now,
+                self.config.rate_filter_time_constant,
+                self.config.max_hand_wheel_rate)
+            return None
+        return self._hand_rate.accept(velocity, now)
 
     def on_odometry(self, longitudinal_speed, lateral_speed, yaw_rate, now):
         """
@@ -166,8 +291,39 @@ class FeedbackLoop:
         input.max_speed and input.max_yaw_rate; a rejected message changes
         nothing but its count.
         """
-        return self._odometry.accept_odometry(longitudinal_speed,
-                                              lateral_speed, yaw_rate, now)
+        return self._on_motion('odometry', self._odometry,
+                               longitudinal_speed, lateral_speed, yaw_rate,
+                               now)
+
+    def on_twist(self, longitudinal_speed, lateral_speed, yaw_rate, now):
+        """
+        Take the vehicle's twist (geometry_msgs/TwistStamped); None or why.
+
+        The same quantities and checks as on_odometry.
+        """
+        return self._on_motion('twist', self._twist, longitudinal_speed,
+                               lateral_speed, yaw_rate, now)
+
+    def _on_motion(self, source, state, longitudinal_speed, lateral_speed,
+                   yaw_rate, now):
+        """Feed the motion and the speed from a source, each if it is in use."""
+        arbiter = self._arbiter
+        reason = refusal(longitudinal_speed, self.config.max_speed)
+        if arbiter.admit(MOTION, source, now):
+            reason = state.accept_odometry(longitudinal_speed, lateral_speed,
+                                           yaw_rate, now)
+        elif reason is None:
+            reason = refusal(lateral_speed, self.config.max_speed) or (
+                refusal(yaw_rate, self.config.max_yaw_rate))
+            if reason is not None:
+                state.rejected[reason] = state.rejected.get(reason, 0) + 1
+        if reason is None and arbiter.admit(SPEED_QUANTITY, source, now):
+            reason = self._speed.accept(longitudinal_speed, now)
+        return reason
+
+    def sources(self, now):
+        """Return {quantity: sources.SourceStatus}: which source feeds it."""
+        return self._arbiter.status(now)
 
     # -- commands ----------------------------------------------------------
     def request_reset(self):
@@ -192,11 +348,15 @@ class FeedbackLoop:
         """Forget what belongs to the old time base (clock went back)."""
         self.clock_resets += 1
         self.model.reset()
+        self.right_model.reset()
         self.road_wheel.reset()
+        self.axle.reset()
         self._steer_angle = 0.0
         for state in self.inputs.values():
             state.forget_after(now)
         self._angle_rate.reset()
+        self._hand_angle_rate.reset()
+        self._arbiter.forget_after(now)
 
     # -- the tick ------------------------------------------------------------
     def tick(self, now) -> TickResult:
@@ -209,6 +369,7 @@ class FeedbackLoop:
             last = None
         if self._reset_requested:
             self.model.reset()
+            self.right_model.reset()
             self._reset_requested = False
         dt = 0.0 if last is None else now - last
         self._last_tick = now
@@ -220,63 +381,102 @@ class FeedbackLoop:
             rate, self._angle, speed_state, self._angle_rate.rate, cfg, now)
         steps = 0
         if rate_until is not None and dt > 0.0:
-            steps, capped = integrate(self.model, last, now, steer_rate,
-                                      speed, rate_until, cfg)
+            if cfg.steering_system:
+                lever_left, lever_right = self.axle.levers(self._steer_angle)
+                steps, capped = integrate(self.model, last, now,
+                                          steer_rate * lever_left, speed,
+                                          rate_until, cfg)
+                integrate(self.right_model, last, now,
+                          steer_rate * lever_right, speed, rate_until, cfg)
+            else:
+                steps, capped = integrate(self.model, last, now, steer_rate,
+                                          speed, rate_until, cfg)
             if capped:
                 self.capped_ticks += 1
-        for state in (rate, self._angle, speed_state, self._odometry):
+        motion = self._motion_state()
+        hand = self._hand_wheel_motion(now)
+        for state in (rate, self._angle, speed_state, motion,
+                      self._hand_rate):
             if state.interval_count:
                 state.interval_sum, state.interval_count = 0.0, 0
 
-        if cfg.aligning:
+        if cfg.steering_system:
+            result = self._axle(now, last, dt, steer_rate, speed, rate_until,
+                                source, stale, steps, motion, hand)
+        elif cfg.aligning:
             result = self._at_speed(now, last, dt, steer_rate, speed,
-                                    rate_until, source, stale, steps)
+                                    rate_until, source, stale, steps, motion)
         else:
             moment = self.model.moment
             goal = 0.0 if stale or not self._enabled else 1.0
             torque, self._fade, saturated = shape_output(
                 moment, self._torque, self._fade, goal, cfg, dt)
             result = TickResult(torque, moment, steer_rate, speed, source,
-                                self._fade, saturated, stale, steps, moment)
+                                self._fade, saturated, stale, steps, moment,
+                                effort=effort(torque, cfg))
         self._torque = result.torque
         self._fade_out_from = None
         self.last = result
         return result
 
+    def _motion_state(self):
+        """Return the state of the measured motion's source in use."""
+        if self._arbiter.in_use(MOTION) == 'twist':
+            return self._twist
+        return self._odometry
+
+    def _hand_wheel_motion(self, now):
+        """(angle, rate) of the device's hand wheel while fresh, else None."""
+        hand = self._hand_angle
+        timeout = self.config.input_timeout
+        if not hand.is_fresh(now, timeout):
+            return None
+        rate = self._hand_rate
+        if rate.is_fresh(now, timeout):
+            return hand.value, rate.interval_value()
+        return hand.value, self._hand_angle_rate.rate
+
+    def _held_steer(self, now, last, steer_rate, rate_until):
+        """Return the mean road-wheel angle over the tick [rad]."""
+        cfg = self.config
+        angle = self._angle
+        if angle.time is not None and now - angle.time <= cfg.input_timeout:
+            steer = angle.value
+        else:
+            # no recent angle: the last one moved by the steer rate
+            # the contact patch was driven with, within max_angle
+            driven = (now if now < rate_until else rate_until) - last
+            steer = self._steer_angle
+            if driven > 0.0:
+                limit = cfg.max_angle
+                steer += steer_rate * driven
+                steer = limit if steer > limit else (
+                    -limit if steer < -limit else steer)
+        self._steer_angle = steer
+        return steer
+
+    def _measured_motion(self, motion, fresh):
+        """Return the measured (u, v, r) if the slip comes from it."""
+        slip_source = self.config.slip_source
+        if slip_source == 'odometry' or (slip_source == 'auto' and fresh):
+            return motion.value, motion.lateral_speed, motion.yaw_rate
+        return None
+
     def _at_speed(self, now, last, dt, steer_rate, speed, rate_until,
-                  source, stale, steps):
+                  source, stale, steps, motion):
         """Run the at-speed stage and the output stage of a tick."""
         cfg = self.config
-        wheel, odometry = self.road_wheel, self._odometry
-        timeout = cfg.input_timeout
-        slip_source = cfg.slip_source
-        odometry_fresh = odometry.is_fresh(now, timeout)
+        wheel = self.road_wheel
+        motion_fresh = motion.is_fresh(now, cfg.input_timeout)
         if rate_until is not None and dt > 0.0:
-            angle = self._angle
-            if angle.time is not None and now - angle.time <= timeout:
-                steer = angle.value
-            else:
-                # no recent angle: the last one moved by the steer rate
-                # the contact patch was driven with, within max_angle
-                driven = (now if now < rate_until else rate_until) - last
-                steer = self._steer_angle
-                if driven > 0.0:
-                    limit = cfg.max_angle
-                    steer += steer_rate * driven
-                    steer = limit if steer > limit else (
-                        -limit if steer < -limit else steer)
-            self._steer_angle = steer
-            if slip_source == 'odometry' or (slip_source == 'auto'
-                                             and odometry_fresh):
-                motion = (odometry.value, odometry.lateral_speed,
-                          odometry.yaw_rate)
-            else:
-                motion = None
+            steer = self._held_steer(now, last, steer_rate, rate_until)
             substeps, _ = capped_substeps(dt, cfg)
-            wheel.advance(dt, steer, speed, motion, substeps)
+            wheel.advance(dt, steer, speed,
+                          self._measured_motion(motion, motion_fresh),
+                          substeps)
             if cfg.combined_friction:
                 self.model.set_limit_scale(wheel.limit_scale)
-        if slip_source == 'odometry' and not odometry_fresh:
+        if cfg.slip_source == 'odometry' and not motion_fresh:
             stale += (ODOMETRY,)
         moment = self.model.moment
         road_wheel_moment = wheel.moment(moment, cfg.mechanical_trail)
@@ -287,7 +487,51 @@ class FeedbackLoop:
                           self._fade, saturated, stale, steps,
                           road_wheel_moment, wheel.lateral_force,
                           wheel.aligning_moment, wheel.slip_angle,
-                          wheel.source)
+                          wheel.source, effort(torque, cfg))
+
+    def _axle(self, now, last, dt, steer_rate, speed, rate_until, source,
+              stale, steps, motion, hand):
+        """Run the steered-axle stage and the output stage of a tick."""
+        cfg = self.config
+        axle = self.axle
+        motion_fresh = motion.is_fresh(now, cfg.input_timeout)
+        if rate_until is not None and dt > 0.0:
+            steer = self._held_steer(now, last, steer_rate, rate_until)
+            substeps, _ = capped_substeps(dt, cfg)
+            axle.advance(dt, steer, speed,
+                         self._measured_motion(motion, motion_fresh),
+                         substeps)
+            left_scale, right_scale = axle.limit_scales
+            self.model.set_limit_scale(left_scale)
+            self.right_model.set_limit_scale(right_scale)
+        if cfg.slip_source == 'odometry' and not motion_fresh:
+            stale += (ODOMETRY,)
+        system = axle.system
+        if hand is not None:
+            hand_angle, hand_rate = hand
+            hand_source = 'device'
+        else:
+            hand_angle = system.hand_wheel_angle(self._steer_angle)
+            moving = rate_until is not None and now <= rate_until
+            hand_rate = (steer_rate / system.angle_gain(hand_angle)
+                         if moving else 0.0)
+            hand_source = 'road_wheel'
+        left_moment, right_moment = self.model.moment, self.right_model.moment
+        hand_wheel = axle.hand_wheel_torque((left_moment, right_moment),
+                                            hand_angle, hand_rate, speed)
+        goal = 0.0 if stale or not self._enabled else 1.0
+        torque, self._fade, saturated = shape_output(
+            hand_wheel.total, self._torque, self._fade, goal, cfg, dt)
+        left = axle.left
+        return TickResult(torque, 0.5 * (left_moment + right_moment),
+                          steer_rate, speed, source, self._fade, saturated,
+                          stale, steps, axle.road_wheel_moment,
+                          axle.lateral_force,
+                          left.aligning_moment + axle.right.aligning_moment,
+                          0.5 * (left.slip_angle + axle.right.slip_angle),
+                          axle.source, effort(torque, cfg), hand_wheel,
+                          hand_angle, hand_rate, hand_source, left,
+                          axle.right)
 
     def fade_out(self, dt):
         """
@@ -307,7 +551,8 @@ class FeedbackLoop:
                                  self.config, dt)
         self._torque = torque
         self._fade = 0.0
-        self.last = self.last._replace(torque=torque, fade=0.0)
+        self.last = self.last._replace(torque=torque, fade=0.0,
+                                       effort=effort(torque, self.config))
         return torque
 
     def shutdown_torque(self):

@@ -17,7 +17,8 @@ The output stage: from the model's moment to the torque command.
 
 Pure functions of (moment or torque, state, config, dt): gain, clamp to
 +-max_torque, fade toward its goal over fade_time, slew-rate limit with a
-per-tick cap (max_step, however late the tick), clamp to +-hard_max_torque.
+per-tick cap (max_step, however late the tick), clamp to +-hard_max_torque;
+and the torque as a force-feedback device's normalised effort.
 """
 
 
@@ -78,3 +79,15 @@ def fade_out_torque(torque, start, config, dt):
     if torque < -step:
         return torque + step
     return 0.0
+
+
+def effort(torque, config):
+    """
+    Return the torque [N m] as an effort in [-1, 1] for the device.
+
+    torque / output.device_rated_torque, clamped to +-1, negated with
+    output.invert (a device whose positive direction is clockwise).
+    """
+    value = torque / config.device_rated_torque
+    value = 1.0 if value > 1.0 else (-1.0 if value < -1.0 else value)
+    return -value if config.invert else value

@@ -74,7 +74,7 @@ REPORTED_SLIP_SOURCES = ('none', 'odometry', 'model')
 STEER_ANGLE_LIMIT = 1.5
 
 
-class _VehicleTire:
+class VehicleTire:
     """A Magic Formula tire as VehicleModel calls it, at the stage's speed."""
 
     __slots__ = ('unloaded_radius', 'offset_scale', '_tire', '_vxlow',
@@ -139,7 +139,7 @@ class RoadWheel:
         sigma = (config.relaxation_length
                  or front.relaxation_length(load, pressure)
                  or front.unloaded_radius)
-        vehicle_tires = _VehicleTire(front), _VehicleTire(config.rear_tire)
+        vehicle_tires = VehicleTire(front), VehicleTire(config.rear_tire)
         if self._vehicle is None:
             self._vehicle = VehicleModel(*vehicle_tires, config.vehicle)
         else:

@@ -25,7 +25,9 @@ node's parameter table) renames them without reading the message.
 Types, as a Python caller writes them: a float field takes an int or a
 float (not a bool), finite; an int field takes an int (not a bool); a
 choice field takes one of its choices; a ``flag`` field takes True or False
-(not 0 or 1); a ``text`` field takes any string (a path, say).
+(not 0 or 1); a ``text`` field takes any string (a path, say); a
+``numbers`` field takes a non-empty sequence of numbers, each finite and in
+its range, kept as a tuple of floats.
 """
 
 from dataclasses import dataclass, field, fields, MISSING
@@ -71,7 +73,7 @@ def literal(value):
 class Quantity:
     """What a field accepts: its kind, unit and closed range or choices."""
 
-    kind: type  # float, int, bool or str
+    kind: type  # float, int, bool, str or tuple (of floats)
     unit: str = ''
     low: float = None
     high: float = None
@@ -85,6 +87,9 @@ class Quantity:
             if value.__class__ is not bool:
                 raise ParameterError(name, value, f'{{field}} must be true or '
                                      f'false, got {got}')
+            return
+        if self.kind is tuple:
+            self._check_numbers(name, value)
             return
         if self.kind is str and not self.choices:
             if not isinstance(value, str):
@@ -119,6 +124,24 @@ class Quantity:
         raise ParameterError(name, value, f'{{field}} = {got} is outside '
                              f'{opening}{self.low:g}, {self.high:g}]{unit}')
 
+    def _check_numbers(self, name, value):
+        if isinstance(value, (str, bytes)) or not hasattr(value, '__len__'):
+            raise ParameterError(name, value, f'{{field}} must be a list of '
+                                 f'numbers, got {literal(value)}')
+        if not len(value):
+            raise ParameterError(name, value,
+                                 '{field} must hold at least one number')
+        unit = f' {self.unit}' if self.unit else ''
+        for index, item in enumerate(value):
+            if isinstance(item, bool) or not isinstance(item, (int, float)):
+                raise ParameterError(
+                    name, value, f'{{field}}[{index}] must be a number, got '
+                    f'{literal(item)}')
+            if not (math.isfinite(item) and self.low <= item <= self.high):
+                raise ParameterError(
+                    name, value, f'{{field}}[{index}] = {literal(item)} is '
+                    f'outside [{self.low:g}, {self.high:g}]{unit}')
+
 
 def quantity(default=MISSING, unit='', low=None, high=None, low_open=False):
     """
@@ -145,6 +168,17 @@ def flag(default):
 def text(default, unit=''):
     """Declare a free text field (a file path, say): any string."""
     return field(default=str(default), metadata={_KEY: Quantity(str, unit)})
+
+
+def numbers(default, unit, low, high):
+    """
+    Declare a list-of-numbers field (a table's column), each in [low, high].
+
+    The default is kept as a tuple of floats, so the dataclass stays
+    hashable; a caller's list is checked, then converted by the class.
+    """
+    return field(default=tuple(float(x) for x in default),
+                 metadata={_KEY: Quantity(tuple, unit, low, high)})
 
 
 def quantities(cls):

@@ -54,7 +54,9 @@ class Spec:
     The ROS type follows the default's Python type (``ros_type``).  A bool
     carries low = 0 and high = 1, so that a builder that takes it for an
     integer still gets a range; ROS types it from the default (a bool).
-    A string has choices, or none (free text: a file path).
+    A string has choices, or none (free text: a file path).  A tuple is a
+    double array (a table's column), never empty; low and high bound each
+    of its values.
     """
 
     target: str  # 'tire', 'config' or 'node'
@@ -69,11 +71,13 @@ class Spec:
 
     @property
     def ros_type(self) -> str:
-        """'bool', 'integer', 'double' or 'string' (PARAMETER_BOOL, ...)."""
+        """'bool', 'integer', 'double', 'string' or 'double_array'."""
         if isinstance(self.default, bool):
             return 'bool'
         if isinstance(self.default, str):
             return 'string'
+        if isinstance(self.default, tuple):
+            return 'double_array'
         return 'integer' if isinstance(self.default, int) else 'double'
 
     @property
@@ -81,6 +85,9 @@ class Spec:
         """Return the text of a descriptor's additional constraints."""
         if self.choices:
             return 'one of: ' + ', '.join(self.choices)
+        if self.ros_type == 'double_array':
+            return (f'each value within [{self.low:g}, {self.high:g}]'
+                    f'{" " + self.unit if self.unit else ""}; not empty')
         return ''
 
     @property
@@ -192,9 +199,10 @@ PARAMETERS = {
         'lies behind the point where the steering axis meets the ground; '
         'the side force acts on it'),
     'output.gain': _spec(
-        'config', 'gain', 'wheel torque per unit of the moment about the '
-        'steering axis (the contact-patch moment alone with model.aligning '
-        'false)'),
+        'config', 'gain', 'feel scale: published torque per N m of the '
+        'hand-wheel torque (with model.steering_system false: per N m of '
+        'the moment about the steering axis, or of the contact-patch moment '
+        'with model.aligning false too)'),
     'output.max_torque': _spec(
         'config', 'max_torque', 'clamp of the published torque, both signs; '
         'at most output.hard_max_torque'),
@@ -210,6 +218,111 @@ PARAMETERS = {
     'output.fade_time': _spec(
         'config', 'fade_time', 'time to fade the output fully out or in '
         '(stale input, ~/enable)'),
+    'output.device_rated_torque': _spec(
+        'config', 'device_rated_torque', 'torque of the force-feedback '
+        'device that steering/feedback_effort gives as 1'),
+    'output.invert': _spec(
+        'config', 'invert', 'negate steering/feedback_effort, for a device '
+        'whose positive direction is clockwise'),
+    'output.left_wheel_frame': _spec(
+        'config', 'left_wheel_frame', 'frame_id of tire/front_left/wrench'),
+    'output.right_wheel_frame': _spec(
+        'config', 'right_wheel_frame',
+        'frame_id of tire/front_right/wrench'),
+    'model.steering_system': _spec(
+        'config', 'steering_system', 'the two front tires, their kingpin '
+        'geometry and the steering system: the torque is the hand-wheel '
+        "torque; false: one tire's moment about its steering axis"),
+    'input.steer_source': _spec(
+        'config', 'steer_source', 'source of the steer angle and rate: '
+        'topic (steering/angle, steering/rate), joint_state '
+        '(steering/joint_states), or auto: the one heard first, while it '
+        'is heard'),
+    'input.speed_source': _spec(
+        'config', 'speed_source', 'source of the rolling speed: topic '
+        '(wheel/speed), odometry (vehicle/odometry), twist (vehicle/twist), '
+        'or auto'),
+    'input.motion_source': _spec(
+        'config', 'motion_source', 'source of the measured vehicle motion '
+        'for the slip: odometry, twist, or auto'),
+    'input.steering_joint': _spec(
+        'config', 'steering_joint', 'name of the steering joint in '
+        'steering/joint_states'),
+    'input.steering_joint_angle': _spec(
+        'config', 'steering_joint_angle', "what the steering joint's "
+        'position is: road_wheel (mean road-wheel angle) or hand_wheel '
+        '(through steering.ratio)'),
+    'input.hand_wheel_joint': _spec(
+        'config', 'hand_wheel_joint', "name of the device's joint in "
+        'handwheel/joint_states'),
+    'input.max_hand_wheel_angle': _spec(
+        'config', 'max_hand_wheel_angle', 'largest |hand-wheel angle| '
+        'accepted (handwheel/joint_states, a hand_wheel steering joint)'),
+    'input.max_hand_wheel_rate': _spec(
+        'config', 'max_hand_wheel_rate', 'largest |hand-wheel rate| '
+        'accepted'),
+    'axle.track_width': _spec(
+        'config', 'track_width', 'front track, between the contact-patch '
+        'centres'),
+    'axle.ackermann_percentage': _spec(
+        'config', 'ackermann_percentage', 'share of true Ackermann steering '
+        '(0: parallel)'),
+    'axle.caster_angle': _spec(
+        'config', 'caster_angle', 'steering axis tilt in the side view, top '
+        'rearward positive (gravity centring)'),
+    'axle.kingpin_inclination': _spec(
+        'config', 'kingpin_inclination', 'steering axis tilt in the front '
+        'view, top inboard positive (gravity centring)'),
+    'axle.scrub_radius': _spec(
+        'config', 'scrub_radius', 'contact-patch centre outboard of the '
+        'point where the steering axis meets the ground'),
+    'axle.wheel_radius': _spec(
+        'config', 'wheel_radius', 'loaded radius of the front tires'),
+    'axle.cg_height': _spec(
+        'config', 'cg_height', 'height of the centre of gravity (lateral '
+        'load transfer)'),
+    'axle.front_roll_stiffness_share': _spec(
+        'config', 'front_roll_stiffness_share', "front axle's share of the "
+        'roll stiffness, hence of the lateral load transfer'),
+    'steering.ratio.hand_wheel_angles': _spec(
+        'config', 'ratio_hand_wheel_angles', 'hand-wheel angles of the '
+        'steering ratio table, increasing (one value: a constant ratio); '
+        'from 0 the table is mirrored for negative angles'),
+    'steering.ratio.ratios': _spec(
+        'config', 'steering_ratios', 'hand-wheel angle / mean road-wheel '
+        'angle at those angles, linear in between'),
+    'steering.efficiency': _spec(
+        'config', 'steering_efficiency', 'backward efficiency of the '
+        "steering gear: the share of the road's torque that reaches the "
+        'hand wheel'),
+    'steering.assist.enabled': _spec(
+        'config', 'assist', 'power assist by the map below; false: none (a '
+        'steer-by-wire feel)'),
+    'steering.assist.hand_wheel_torques': _spec(
+        'config', 'assist_hand_wheel_torques', 'driver torques of the assist '
+        'map, from 0, increasing'),
+    'steering.assist.vehicle_speeds': _spec(
+        'config', 'assist_vehicle_speeds', 'vehicle speeds of the assist '
+        "map's rows, increasing"),
+    'steering.assist.torques': _spec(
+        'config', 'assist_torques', 'assist torque, one row per vehicle '
+        'speed and one value per driver torque, row after row; each row '
+        'from 0 and not decreasing'),
+    'steering.friction_torque': _spec(
+        'config', 'friction_torque', 'Coulomb friction at the hand wheel '
+        '(smoothed: never chatters at rest)'),
+    'steering.friction_smoothing_rate': _spec(
+        'config', 'friction_smoothing_rate', 'hand-wheel rate at which the '
+        'friction reaches tanh(1) = 76 % of steering.friction_torque'),
+    'steering.damping': _spec(
+        'config', 'steering_damping', 'viscous damping at the hand wheel'),
+    'steering.hand_wheel_angle_limit': _spec(
+        'config', 'hand_wheel_angle_limit', 'hand-wheel angle of the soft '
+        'end stops, either way'),
+    'steering.end_stop_stiffness': _spec(
+        'config', 'end_stop_stiffness', 'stiffness beyond the end stop'),
+    'steering.end_stop_damping': _spec(
+        'config', 'end_stop_damping', 'damping beyond the end stop'),
 }
 
 # The first component of every parameter name, with its dot: a name under
@@ -253,6 +366,11 @@ def _check_ros_type(name, spec, value):
                       if spec.choices else '')
             raise ParameterError(name, value, f'{{field}} must be a string'
                                  f'{listed}, got {got}')
+    elif kind == 'double_array':
+        if isinstance(value, (str, bytes)) or not hasattr(value, '__len__') \
+                or any(item.__class__ is not float for item in value):
+            raise ParameterError(name, value, f'{{field}} must be a list of '
+                                 f'doubles (write 0.0, not 0), got {got}')
     elif kind == 'double':
         if isinstance(value, bool) or not isinstance(value, float):
             hint = (f' (write {float(value)!r}, not {value!r})'

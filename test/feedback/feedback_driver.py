@@ -47,16 +47,21 @@ def sine_steer(amplitude, frequency):
 
 
 def unlimited(**changes):
-    """Return a config whose output stage passes M straight through."""
+    """
+    Return a config whose output stage passes M straight through.
+
+    One steered tire (steering_system False): the torque is its moment
+    about the steering axis; test_front_axle tests the axle.
+    """
     values = {'gain': 1.0, 'max_torque': 1000.0, 'hard_max_torque': 1000.0,
-              'slew_rate': 1e6, 'fade_time': 0.001}
+              'slew_rate': 1e6, 'fade_time': 0.001, 'steering_system': False}
     values.update(changes)
     return FeedbackConfig(**values)
 
 
 def saturated_loop(**changes):
     """Return a loop at -5 N m after 1 s of steering at 1 kHz."""
-    values = {'gain': 1.0, 'max_torque': 5.0}
+    values = {'gain': 1.0, 'max_torque': 5.0, 'steering_system': False}
     values.update(changes)
     loop = FeedbackLoop(config=FeedbackConfig(**values))
     run(loop, 1.0, rate=5 * DEG)

@@ -49,7 +49,7 @@ def test_output_is_zero_until_every_needed_input_has_arrived():
 
 
 def test_gain_clamp_and_both_signs():
-    cfg = FeedbackConfig(gain=1.0, max_torque=5.0, slew_rate=1e6)
+    cfg = FeedbackConfig(steering_system=False, gain=1.0, max_torque=5.0, slew_rate=1e6)
     loop = FeedbackLoop(config=cfg)
     results = run(loop, 0.5, rate=10 * DEG)
     assert results[-1].torque == pytest.approx(-5.0)
@@ -69,7 +69,7 @@ def test_a_rejected_rate_never_reaches_the_model():
 
 
 def test_stale_input_fades_to_zero_and_recovers_without_a_jump():
-    cfg = FeedbackConfig(gain=1.0, max_torque=10.0, slew_rate=200.0,
+    cfg = FeedbackConfig(steering_system=False, gain=1.0, max_torque=10.0, slew_rate=200.0,
                          input_timeout=0.1, fade_time=0.2)
     loop = FeedbackLoop(config=cfg)
     run(loop, 1.0, rate=5 * DEG)
@@ -91,7 +91,7 @@ def test_stale_input_fades_to_zero_and_recovers_without_a_jump():
 
 
 def test_slew_limit_bounds_every_step():
-    cfg = FeedbackConfig(gain=1.0, max_torque=10.0, slew_rate=50.0)
+    cfg = FeedbackConfig(steering_system=False, gain=1.0, max_torque=10.0, slew_rate=50.0)
     loop = FeedbackLoop(config=cfg)
     results = run(loop, 1.0, rate=lambda t: 50 * DEG if t < 0.5 else -50 *
                   DEG)
@@ -100,7 +100,7 @@ def test_slew_limit_bounds_every_step():
 
 
 def test_reset_zeroes_the_twist_and_the_torque_follows_at_the_slew_rate():
-    cfg = FeedbackConfig(gain=1.0, max_torque=10.0, slew_rate=100.0)
+    cfg = FeedbackConfig(steering_system=False, gain=1.0, max_torque=10.0, slew_rate=100.0)
     loop = FeedbackLoop(config=cfg)
     run(loop, 1.0, rate=5 * DEG)
     run(loop, 0.05, rate=0.0, start=1.0)
@@ -113,7 +113,7 @@ def test_reset_zeroes_the_twist_and_the_torque_follows_at_the_slew_rate():
 
 
 def test_disable_fades_out_and_enable_back_in():
-    cfg = FeedbackConfig(gain=1.0, max_torque=10.0, fade_time=0.2)
+    cfg = FeedbackConfig(steering_system=False, gain=1.0, max_torque=10.0, fade_time=0.2)
     loop = FeedbackLoop(config=cfg)
     run(loop, 1.0, rate=5 * DEG)
     loop.set_enabled(False)
@@ -147,7 +147,7 @@ def test_standstill_holds_the_moment():
 
 
 def test_clock_jumping_backwards_resets_cleanly():
-    cfg = FeedbackConfig(gain=1.0, max_torque=10.0, slew_rate=100.0)
+    cfg = FeedbackConfig(steering_system=False, gain=1.0, max_torque=10.0, slew_rate=100.0)
     loop = FeedbackLoop(config=cfg)
     run(loop, 1.0, rate=5 * DEG, start=100.0)
     assert loop.last.torque == pytest.approx(-10.0)
@@ -333,7 +333,7 @@ def test_angle_derived_rate_lags_by_its_filter_time_constant():
 
 
 def test_a_late_tick_moves_the_torque_at_most_max_step():
-    cfg = FeedbackConfig(gain=1.0, max_torque=10.0, slew_rate=200.0,
+    cfg = FeedbackConfig(steering_system=False, gain=1.0, max_torque=10.0, slew_rate=200.0,
                          max_step=1.0)
     loop = FeedbackLoop(config=cfg)
     run(loop, 1.0, rate=5 * DEG)

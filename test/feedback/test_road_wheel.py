@@ -387,6 +387,6 @@ def at_speed_invariants(loop, result):
 def test_invariants_hold_with_the_tire_at_speed(events):
     loop = FeedbackLoop(config=FeedbackConfig(
         gain=0.5, max_torque=4.0, hard_max_torque=6.0, slew_rate=100.0,
-        max_substeps=20))
+        max_substeps=20, steering_system=False))
     drive(loop, events, at_speed_invariants)
     assert loop.road_wheel.failed_steps == 0
