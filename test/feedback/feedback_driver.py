@@ -112,8 +112,8 @@ def drive(loop, events, check=None):
             loop.request_reset()
         elif kind in ('disable', 'enable'):
             loop.set_enabled(kind == 'enable')
-        elif kind == 'odometry':
-            loop.on_odometry(*value, now)
+        elif kind in ('odometry', 'twist', 'steering_joint', 'hand_wheel'):
+            getattr(loop, 'on_' + kind)(*value, now)
         else:
             getattr(loop, 'on_' + kind)(value, now)
             assert math.isfinite(loop.inputs[kind].value)
