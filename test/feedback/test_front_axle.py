@@ -160,8 +160,8 @@ def test_the_end_stop_pushes_back_beyond_the_hand_wheel_limit():
 
 
 def test_a_hand_wheel_steering_joint_goes_to_the_road_wheels_by_the_ratio():
-    ratios = dict(ratio_hand_wheel_angles=(0.0, 3.0, 6.0),
-                  steering_ratios=(16.0, 14.0, 12.0))
+    ratios = {'ratio_hand_wheel_angles': (0.0, 3.0, 6.0),
+              'steering_ratios': (16.0, 14.0, 12.0)}
     loop = FeedbackLoop(config=free(steering_joint_angle='hand_wheel',
                                     **ratios))
     params = loop.config.steering
@@ -204,7 +204,7 @@ AXLE_EVENTS = st.one_of(
 
 
 def axle_invariants(loop, result):
-    """The hand-wheel torque and its parts are finite and add up."""
+    """Check that the hand-wheel torque and its parts are finite and add up."""
     parts = result.hand_wheel
     assert all(math.isfinite(x) for x in parts), parts
     assert parts.total == pytest.approx(sum(parts[1:]), rel=1e-9, abs=1e-9)
