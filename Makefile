@@ -51,10 +51,11 @@ clean:
 	rm -rf $(VENV) build install log .pytest_cache
 
 # docs/figures: Figs 7, 8, 9 of the paper and the w_Vlow comparison, and
-# the tire at speed (tire, speeds, centring80, combined), from the shipped
+# the tire at speed (tire, speeds, centring80, combined) and the steering
+# system at the hand wheel (parking, weave, lanechange), from the shipped
 # parameters (see docs/results.md); about a minute.
 .PHONY: figures
-FIGURES := fig7 fig8 fig9 wvlow tire speeds centring80 combined
+FIGURES := fig7 fig8 fig9 wvlow tire speeds centring80 combined parking weave lanechange
 figures: venv
 	@for name in $(FIGURES); do \
 	  $(PY) -m steer_feedback.plot --paper $$name \

@@ -25,7 +25,8 @@ combined    a steady turn whose side force uses friction, with a twist on
             top: the contact-patch moment with and without combined friction
 
 Everything is computed by FeedbackLoop (the node's timer code) fed at 1 kHz
-with the shipped settings, or by the tire model for ``tire``; no DDS.  Each
+with the shipped settings but one steered tire (model.steering_system
+false: no axle, no gear), or by the tire model for ``tire``; no DDS.  Each
 ``*_summary`` returns the lines the command prints, which are the numbers
 docs/results.md quotes (test/tools/test_figures_at_speed.py compares them).
 
@@ -101,9 +102,10 @@ def drive(config, tire, duration, angle, rate, speed, odometry=None,
 
     angle(t) [rad] and rate(t) [rad/s] are functions of time (numpy
     vectorised); speed [m/s] is held; odometry: (longitudinal speed,
-    lateral speed, yaw rate) held, or None.
+    lateral speed, yaw rate) held, or None.  One steered tire: the loop
+    runs with steering_system False whatever config says.
     """
-    loop = FeedbackLoop(tire, config)
+    loop = FeedbackLoop(tire, replace(config, steering_system=False))
     times = np.arange(int(round(duration / TICK))) * TICK
     angles = np.asarray(angle(times), float).tolist()
     rates = np.asarray(rate(times), float).tolist()

@@ -26,6 +26,9 @@ plot --paper fig7|fig8|fig9|wvlow -o FILE.png
 plot --paper tire|speeds|centring80|combined -o FILE.png
     The tire at speed, from FeedbackLoop with the settings as given
     (steer_feedback.tools.figures_at_speed).
+plot --paper parking|weave|lanechange -o FILE.png
+    The steering system at the hand wheel, from FeedbackLoop with the
+    settings as given (steer_feedback.tools.figures_steering).
 
 Every moment panel also shows Pacejka's alternative (eq 26 of [P]): the
 van der Jagt moment without decay, weighted by w_Vlow(V), computed with
@@ -45,7 +48,7 @@ import numpy as np
 
 from steer_feedback.model import (decay_rate, low_speed_weight,
                                   SteeringMomentModel, WeightedJagtModel)
-from steer_feedback.tools import figures_at_speed
+from steer_feedback.tools import figures_at_speed, figures_steering
 from steer_feedback.tools import scenario as scenario_mod
 from steer_feedback.tools.bag_io import read_inputs
 from steer_feedback.tools.errors import node_settings, run_command, ToolError
@@ -57,7 +60,8 @@ from steer_feedback.topics import ANGLE_TOPIC, MOMENT_TOPIC, RATE_TOPIC
 from steer_feedback.topics import SPEED_TOPIC, TORQUE_TOPIC
 
 V_LOW = 2.5  # m/s, Pacejka's V_low of eq 26 used here (9 km/h)
-PAPER = ('fig7', 'fig8', 'fig9', 'wvlow') + figures_at_speed.FIGURES
+PAPER = (('fig7', 'fig8', 'fig9', 'wvlow') + figures_at_speed.FIGURES
+         + figures_steering.FIGURES)
 FIG8_SECTIONS = ((0.0, 2.0, 'pivot steering'), (2.0, 3.5, 'accelerating'),
                  (3.5, 4.5, 'steering at 10 km/h'),
                  (4.5, 6.0, 'steer and speed held'))
@@ -416,11 +420,12 @@ def paper_runs(names, settings, work=None):
     """
     Write the scenarios' bags and replay them offline, as the CLIs do.
 
-    The loop runs the paper's model alone (model.aligning false), whatever
-    the settings say: these are the paper's figures.
+    The loop runs the paper's model alone (model.aligning and
+    model.steering_system false), whatever the settings say: these are
+    the paper's figures.
     """
     tire, config, rate_hz = settings
-    config = replace(config, aligning=False)
+    config = replace(config, aligning=False, steering_system=False)
     runs = []
     with tempfile.TemporaryDirectory(dir=work) as tmp:
         for name in names:
@@ -444,6 +449,8 @@ def paper_figure(name, settings, low_speed=V_LOW):
     """Return (figure, summary lines) for a name of PAPER."""
     if name in figures_at_speed.FIGURES:
         return figures_at_speed.at_speed_figure(name, settings)
+    if name in figures_steering.FIGURES:
+        return figures_steering.steering_figure(name, settings)
     tire = settings[0]
     if name == 'wvlow':
         fig = figure_wvlow(tire, low_speed)
