@@ -225,7 +225,9 @@ def parking(settings):
     right = float(np.mean(crossings(hand, total, -READ_ANGLE, -1)))
     centre_left = float(np.mean(crossings(hand, total, 0.0, 1)))
     centre_right = float(np.mean(crossings(hand, total, 0.0, -1)))
-    at_stop = int(np.argmax(hand))
+    # the first arrival at +stop (the sample nearest before it)
+    at_stop = int(np.argmax(np.where(run.t < 2.0 * stop / PARKING_RATE,
+                                     hand, -np.inf)))
     return Parking(stop, (left, right), (centre_left, centre_right),
                    centre_right - centre_left, float(total[at_stop]),
                    float(run.part('gravity_centring')[at_stop]),

@@ -9,8 +9,6 @@ printed numbers must be those docs/results.md states, so the doc cannot go
 stale without a failure here.
 """
 
-import contextlib
-import io
 import math
 import os
 import re
@@ -24,7 +22,8 @@ from steer_feedback.tools import figures_at_speed as fas
 from steer_feedback.tools import plot
 from steer_feedback.tools.offline import replay
 from steer_feedback.tools.units import MPS_PER_KMH, RAD_PER_DEG
-from support import PARAMS, REPO
+from support import REPO
+from support.figures import run_paper_figures
 
 RESULTS = os.path.join(REPO, 'docs', 'results.md')
 NUMBER = re.compile(r'[-+]?\d+(?:\.\d+)?')
@@ -33,17 +32,7 @@ NUMBER = re.compile(r'[-+]?\d+(?:\.\d+)?')
 @pytest.fixture(scope='module')
 def printed(tmp_path_factory):
     """Run every figure command once: {name: (stdout lines, PNG path)}."""
-    root = tmp_path_factory.mktemp('figures')
-    out = {}
-    for name in fas.FIGURES:
-        target = root / f'{name}.png'
-        buffer = io.StringIO()
-        with contextlib.redirect_stdout(buffer):
-            status = plot.main(['--paper', name, '-o', str(target),
-                                '--params-file', str(PARAMS)])
-        assert status == 0
-        out[name] = buffer.getvalue().splitlines(), target
-    return out
+    return run_paper_figures(fas.FIGURES, tmp_path_factory.mktemp('figures'))
 
 
 @pytest.fixture(scope='module')
