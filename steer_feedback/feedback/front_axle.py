@@ -215,6 +215,8 @@ class FrontAxle:
 
     def levers(self, mean_angle):
         """Each wheel's steer rate per mean steer rate, (left, right)."""
+        if mean_angle == self._mean_angle:
+            return self._levers
         return ackermann_levers(_limited(mean_angle), self._geometry)
 
     def advance(self, dt, mean_angle, speed, motion, substeps):
@@ -271,9 +273,11 @@ class FrontAxle:
     def _evaluate(self, mean_angle, angles=None):
         """Compute the loads, forces and limit scales at the slips."""
         self._mean_angle = mean_angle
+        limited = _limited(mean_angle)
         if angles is None:
-            angles = road_wheel_angles(_limited(mean_angle), self._geometry)
+            angles = road_wheel_angles(limited, self._geometry)
         self._angles = angles
+        self._levers = ackermann_levers(limited, self._geometry)
         longitudinal, _, yaw_rate = self._motion
         loads = wheel_loads(self._geometry.static_front_axle_load,
                             longitudinal * yaw_rate, self._geometry)
@@ -332,8 +336,7 @@ class FrontAxle:
                                       loads[side], angles[side],
                                       self._slip_angles[side]))
         self.left, self.right = reports
-        lever_left, lever_right = ackermann_levers(
-            _limited(self._mean_angle), geometry)
+        lever_left, lever_right = self._levers
         self.road_wheel_moment = (lever_left * moments[LEFT].total
                                   + lever_right * moments[RIGHT].total)
         self.lateral_force = (self._side_forces[LEFT][0]

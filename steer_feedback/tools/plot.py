@@ -416,11 +416,12 @@ def paper_runs(names, settings, work=None):
     """
     Write the scenarios' bags and replay them offline, as the CLIs do.
 
-    The loop runs the paper's model alone (model.aligning false), whatever
-    the settings say: these are the paper's figures.
+    The loop runs the paper's model alone (model.aligning false, one tire:
+    model.steering_system false), whatever the settings say: these are the
+    paper's figures.
     """
     tire, config, rate_hz = settings
-    config = replace(config, aligning=False)
+    config = replace(config, aligning=False, steering_system=False)
     runs = []
     with tempfile.TemporaryDirectory(dir=work) as tmp:
         for name in names:

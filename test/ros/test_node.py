@@ -43,9 +43,15 @@ def context():
 
 
 def _sim_node(context, *overrides):
-    """Run the node in this process on simulated time; give its /clock."""
+    """
+    Run the node in this process on simulated time; give its /clock.
+
+    One steered tire (model.steering_system false): these tests check the
+    paper's closed forms through the node; test_axle_node the hand wheel.
+    """
     node = SteerFeedbackNode(context=context, parameter_overrides=[
-        Parameter('use_sim_time', value=True), *overrides])
+        Parameter('use_sim_time', value=True),
+        Parameter('model.steering_system', value=False), *overrides])
     peer = Peer(context)
     spinner = Spinner(context, node, peer)
     clock = SimClock(peer, node)
@@ -223,10 +229,12 @@ def test_namespaced_node_takes_the_shipped_yaml_and_relative_topics(
         context, tmp_path):
     # The shipped YAML is keyed '/**', so it applies under a namespace too.
     # A copy with another gain proves it was read; topics are relative.
+    # One steered tire, so that the torque is gain x the patch's moment.
     text = open(PARAMS).read()
-    assert 'gain: 0.1 ' in text
+    assert 'gain: 1.0 ' in text and 'steering_system: true ' in text
     params = tmp_path / 'params.yaml'
-    params.write_text(text.replace('gain: 0.1 ', 'gain: 0.02 '))
+    params.write_text(text.replace('gain: 1.0 ', 'gain: 0.02 ').replace(
+        'steering_system: true ', 'steering_system: false '))
     process = start_node('-r', '__ns:=/front_left', params=str(params))
     peer = Peer(context, namespace='front_left')
     spinner = Spinner(context, peer)

@@ -38,12 +38,16 @@ def paper_settings(settings):
     Return the shipped settings with the paper's model alone.
 
     The scenarios are the paper's, and the replay tests check them against
-    the paper's equations: model.aligning false (the tire at speed is
-    checked in test/feedback, over DDS in test/ros/test_at_speed.py, and
-    replayed in test_offline's at-speed test).
+    the paper's equations: model.aligning false and one steered tire
+    (model.steering_system false) with the gain 0.1 of the paper-only node,
+    as test/support/paper.yaml (the tire at speed is checked in
+    test/feedback, over DDS in test/ros/test_at_speed.py, and replayed in
+    test_offline's at-speed test; the axle in test/feedback).
     """
     tire, config, rate_hz = settings
-    return tire, dataclasses.replace(config, aligning=False), rate_hz
+    return tire, dataclasses.replace(config, aligning=False,
+                                     steering_system=False,
+                                     gain=0.1), rate_hz
 
 
 @pytest.fixture(scope='session')

@@ -25,6 +25,7 @@ within 0.5 % of M_f,lim: the loop holds each 1 kHz sample over the
 millisecond before it, a 0.5 ms lag.
 """
 
+from dataclasses import replace
 import math
 
 import numpy as np
@@ -200,11 +201,12 @@ def test_fig8_twist_vanishes(replays):
     assert abs(replays['fig8'].moment[-1]) < 1e-12
 
 
-def test_torque_is_gain_times_moment_when_unsaturated(replays, settings):
+def test_torque_is_gain_times_moment_when_unsaturated(replays,
+                                                      paper_settings):
     result = replays['fig7-10kmh']
     steady = seconds(result) > 0.5  # faded in
     np.testing.assert_allclose(result.torque[steady],
-                               settings[1].gain * result.moment[steady],
+                               paper_settings[1].gain * result.moment[steady],
                                atol=1e-9)
 
 
@@ -307,11 +309,13 @@ def test_a_single_message_per_input_is_one_tick_at_its_instant(tmp_path,
 
 def test_at_speed_replay_drives_the_torque_with_the_road_wheel_moment(
         inputs):
-    # The shipped defaults (model.aligning true): the torque follows
-    # gain x the whole moment about the steering axis, which at 10 km/h
-    # holds the side-slip moment beside the decaying contact-patch one.
+    # One steered tire at speed (model.aligning true, steering_system
+    # false): the torque follows gain x the whole moment about the steering
+    # axis, which at 10 km/h holds the side-slip moment beside the decaying
+    # contact-patch one.
     tire, config, rate_hz = node_settings(PARAMS)
     assert config.aligning
+    config = replace(config, steering_system=False, gain=0.1)
     result = replay(inputs['fig7-10kmh'], tire, config, rate_hz)
     steady = seconds(result) > 0.5
     target = np.clip(config.gain * result.road_wheel_moment[steady],
