@@ -223,3 +223,16 @@ def test_invariants_hold_with_the_full_axle(events):
     drive(loop, events, axle_invariants)
     assert abs(loop.right_model.moment) <= LIMIT * (1 + 1e-12)
     assert loop.axle.failed_steps == 0
+
+
+def test_the_assist_map_takes_three_quarters_of_the_road_at_parking():
+    # The shipped map's factor 3 at standstill: the driver holds T with
+    # T + 3 T = the road's torque, so a quarter of it (docs, README).
+    loop = FeedbackLoop(config=free(assist=True, friction_torque=0.0,
+                                    steering_damping=0.0))
+    rate = 10 * DEG
+    parts = run(loop, 1.0, rate=rate,
+                angle=lambda t: rate * t)[-1].hand_wheel
+    road = parts.tires + parts.trail + parts.gravity_centring
+    assert parts.total == pytest.approx(road / 4.0, rel=1e-12)
+    assert parts.assist == pytest.approx(-0.75 * road, rel=1e-12)
