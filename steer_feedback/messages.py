@@ -1,0 +1,101 @@
+# Copyright 2026 The steer_feedback authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Numbers out of the node's input messages, by their fields, without ROS.
+
+The node hands rclpy's messages here and the bag tools rosbags'
+deserialised ones: both have the same field names (sensor_msgs/JointState
+``name``, ``position``, ``velocity``, ``effort``; a twist's ``linear.x``,
+``linear.y``, ``angular.z``), so one extraction serves both, and a replay
+refuses what the node refuses.
+
+joint_reading    one joint of a sensor_msgs/JointState, by name: its
+                 position [rad] and velocity [rad/s] (None when the
+                 message has no velocities), or why it is refused
+twist_motion     geometry_msgs/TwistStamped: the twist's (x, y, yaw)
+odometry_motion  nav_msgs/Odometry: the twist of the child frame
+
+The values' ranges are the loop's to judge (FeedbackLoop.on_*); here only
+what makes a message unusable as a whole: the joint missing or listed
+twice, arrays whose lengths disagree with the names (REP: each of
+position, velocity and effort is empty or as long as name), and a joint
+whose position or velocity is not finite.
+"""
+
+import math
+
+NOT_FINITE = 'not finite'
+MISMATCHED = 'mismatched array lengths'
+
+
+def no_joint(name):
+    """Return the reason of a JointState without the joint ``name``."""
+    return f'no joint {name}'
+
+
+def joint_reading(msg, joint):
+    """
+    Return (position, velocity, None) of ``joint``, or (None, None, why).
+
+    msg: a sensor_msgs/msg/JointState (rclpy's or rosbags'); joint: the
+    name to read.  position [rad or m, as the joint is]; velocity None
+    when the message carries no velocities (an empty array).  why: 'no
+    joint <name>', 'joint <name> listed twice', 'mismatched array
+    lengths' or 'not finite'.
+    """
+    names = msg.name
+    count = len(names)
+    positions, velocities = msg.position, msg.velocity
+    if len(positions) != count or len(velocities) not in (0, count) \
+            or len(msg.effort) not in (0, count):
+        return None, None, MISMATCHED
+    try:
+        index = names.index(joint)
+    except ValueError:
+        return None, None, no_joint(joint)
+    if index + 1 < count and joint in names[index + 1:]:
+        return None, None, f'joint {joint} listed twice'
+    position = float(positions[index])
+    velocity = float(velocities[index]) if len(velocities) else None
+    if not math.isfinite(position) or (velocity is not None
+                                       and not math.isfinite(velocity)):
+        return None, None, NOT_FINITE
+    return position, velocity, None
+
+
+def _motion(twist):
+    return (float(twist.linear.x), float(twist.linear.y),
+            float(twist.angular.z))
+
+
+def twist_motion(msg):
+    """
+    Return (longitudinal, lateral speed [m/s], yaw rate [rad/s]).
+
+    msg: a geometry_msgs/msg/TwistStamped, its twist in the vehicle's own
+    frame (REP 103: x forward, y left, z up).  Not checked here: the loop
+    refuses non-finite and out-of-range values (FeedbackLoop.on_twist).
+    """
+    return _motion(msg.twist)
+
+
+def odometry_motion(msg):
+    """
+    Return (longitudinal, lateral speed [m/s], yaw rate [rad/s]).
+
+    msg: a nav_msgs/msg/Odometry, whose twist is in the child (vehicle)
+    frame.  Checked by the loop (FeedbackLoop.on_odometry).
+    """
+    return _motion(msg.twist.twist)
