@@ -26,6 +26,8 @@ joint_reading    one joint of a sensor_msgs/JointState, by name: its
                  message has no velocities), or why it is refused
 twist_motion     geometry_msgs/TwistStamped: the twist's (x, y, yaw)
 odometry_motion  nav_msgs/Odometry: the twist of the child frame
+message_handlers {topic: handler(msg, now)}: each message input's numbers
+                 fed to a FeedbackLoop, None or why it was refused
 
 The values' ranges are the loop's to judge (FeedbackLoop.on_*); here only
 what makes a message unusable as a whole: the joint missing or listed
@@ -36,6 +38,14 @@ whose position or velocity is not finite.
 
 import math
 
+from steer_feedback.topics import HAND_WHEEL_TOPIC, ODOMETRY_TOPIC
+from steer_feedback.topics import STEERING_JOINT_TOPIC, TWIST_TOPIC
+
+# The message inputs and their types (the Float64 inputs aside).
+MESSAGE_TYPES = {STEERING_JOINT_TOPIC: 'sensor_msgs/msg/JointState',
+                 HAND_WHEEL_TOPIC: 'sensor_msgs/msg/JointState',
+                 ODOMETRY_TOPIC: 'nav_msgs/msg/Odometry',
+                 TWIST_TOPIC: 'geometry_msgs/msg/TwistStamped'}
 NOT_FINITE = 'not finite'
 MISMATCHED = 'mismatched array lengths'
 
@@ -99,3 +109,34 @@ def odometry_motion(msg):
     frame.  Checked by the loop (FeedbackLoop.on_odometry).
     """
     return _motion(msg.twist.twist)
+
+
+def message_handlers(loop):
+    """
+    Return {topic: handler(msg, now)} for the message inputs of ``loop``.
+
+    Each handler reads its message (a JointState by the joint the loop's
+    config names at that moment) and feeds the loop's on_steering_joint,
+    on_hand_wheel, on_odometry or on_twist; it returns None (taken, or
+    ignored for another source) or the reason it was refused, this
+    module's or the loop's.  The node and the replays both use these.
+    """
+    def joint(take, field):
+        def handler(msg, now):
+            position, velocity, reason = joint_reading(
+                msg, getattr(loop.config, field))
+            if reason is not None:
+                return reason
+            return take(position, velocity, now)
+        return handler
+
+    def odometry(msg, now):
+        return loop.on_odometry(*odometry_motion(msg), now)
+
+    def twist(msg, now):
+        return loop.on_twist(*twist_motion(msg), now)
+
+    return {STEERING_JOINT_TOPIC: joint(loop.on_steering_joint,
+                                        'steering_joint'),
+            HAND_WHEEL_TOPIC: joint(loop.on_hand_wheel, 'hand_wheel_joint'),
+            ODOMETRY_TOPIC: odometry, TWIST_TOPIC: twist}

@@ -28,3 +28,18 @@ MOMENT_TOPIC = 'steering/contact_patch_moment'  # std_msgs/Float64 [N m]
 # std_msgs/Float64 [N m]: the whole moment about the steering axis
 ROAD_WHEEL_MOMENT_TOPIC = 'steering/road_wheel_moment'
 LATERAL_FORCE_TOPIC = 'steering/lateral_force'  # std_msgs/Float64 [N]
+# sensor_msgs/JointState: the steering joint (input.steering_joint), its
+# position [rad] and velocity [rad/s], as joint_state_broadcaster publishes
+STEERING_JOINT_TOPIC = 'steering/joint_states'
+# geometry_msgs/TwistStamped: the vehicle's twist in its own frame
+TWIST_TOPIC = 'vehicle/twist'
+# sensor_msgs/JointState: the force-feedback device's hand-wheel joint
+# (input.hand_wheel_joint) [rad, rad/s]
+HAND_WHEEL_TOPIC = 'handwheel/joint_states'
+# std_msgs/Float64 [-1, 1]: the torque command over the device's rating
+EFFORT_TOPIC = 'steering/feedback_effort'
+# geometry_msgs/WrenchStamped, in each wheel's frame: force.y side force
+# [N], force.z vertical load [N], torque.z moment about the steering axis
+# [N m]
+LEFT_WRENCH_TOPIC = 'tire/front_left/wrench'
+RIGHT_WRENCH_TOPIC = 'tire/front_right/wrench'

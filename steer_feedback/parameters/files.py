@@ -34,6 +34,11 @@ file as the node will:
   cases) a bool; what C's strtol reads whole (base 0: 0x1f, 017) an
   integer; what strtod reads whole (1e3, .5, inf, .nan) a double; anything
   else a string.  A list holds values of one type.
+* A parameter whose ROS type is a double array (``Spec.ros_type`` is
+  'double_array': the steering ratio and assist tables) takes a YAML list
+  of doubles, as rclpy's PARAMETER_DOUBLE_ARRAY does: a scalar, an empty
+  list or a list of integers (``[1, 2]``, which rcl types as an integer
+  array) is refused in one line that says what to write.
 
 What rcl refuses (a value where a node name or ros__parameters is expected,
 a section without ros__parameters, a key beside ros__parameters, an alias,
@@ -212,7 +217,9 @@ class _Reader:
             if isinstance(value, yaml.MappingNode):
                 self._parameters(path, value, name + '.', entry)
             else:
-                entry[name] = (self._value(path, name, value), path)
+                typed = self._value(path, name, value)
+                _check_array(f'{path}:{_line(value)}', name, typed)
+                entry[name] = (typed, path)
 
     def _value(self, path, name, node, where=None):
         where = f'{path}:{_line(node)}' if where is None else path
@@ -250,8 +257,9 @@ class _Reader:
             node = None
         if not isinstance(node, (yaml.ScalarNode, yaml.SequenceNode)):
             raise ParameterFileError(f'{origin}: not a parameter value')
-        self.sections.setdefault(pattern, {})[name] = (
-            self._value(origin, name, node, ''), origin)
+        typed = self._value(origin, name, node, '')
+        _check_array(origin, name, typed)
+        self.sections.setdefault(pattern, {})[name] = (typed, origin)
 
     def for_node(self, fqn):
         """Return {name: (value, origin)} that applies to the node fqn."""
@@ -263,6 +271,27 @@ class _Reader:
             if node_matches(pattern, fqn):
                 values.update(entry)
         return values
+
+
+def _check_array(where, name, value):
+    """Refuse what a double-array parameter of ours cannot take."""
+    spec = PARAMETERS.get(name)
+    if spec is None or spec.ros_type != 'double_array':
+        return
+    if not isinstance(value, list):
+        raise ParameterFileError(
+            f'{where}: {name} must be a list of doubles, e.g. [1.0, 2.0], '
+            f'got the {_kind(value)} {value!r}')
+    if not value:
+        raise ParameterFileError(f'{where}: {name} must be a list of '
+                                 'doubles, got an empty list')
+    kind = _kind(value[0])
+    if kind != 'double':
+        hint = (f' (write {float(value[0])!r}, not {value[0]!r})'
+                if kind == 'integer' else '')
+        raise ParameterFileError(
+            f'{where}: {name} must be a list of doubles{hint}, got a list '
+            f'of {kind}s')
 
 
 def _kind(value):

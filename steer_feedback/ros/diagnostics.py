@@ -17,6 +17,9 @@ The node's /diagnostics: one builder per status, each a pure function.
 
 inputs_status   accepted and rejected counts, the steer rate source, and
                 staleness as the ticks decided it over the window
+sources_status  which source each quantity is taken from (steer, speed,
+                motion, hand wheel), and a WARN naming the two sources
+                when both publish at once
 loop_status     achieved rate and the worst gap between ticks, against
                 loop.rate_hz and input.timeout; work, clock resets
 output_status   torque, moment, fade, enable, saturation
@@ -28,14 +31,28 @@ with its level and message.  The levels judge what the wheel felt over the
 window (a rate, a gap, ticks that faded), not single late ticks.
 """
 
+from dataclasses import dataclass, field
+
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 
 from steer_feedback.feedback import ANGLE, ODOMETRY, RATE, SPEED
-from steer_feedback.topics import ANGLE_TOPIC, ODOMETRY_TOPIC, RATE_TOPIC
-from steer_feedback.topics import SPEED_TOPIC
+from steer_feedback.topics import ANGLE_TOPIC, HAND_WHEEL_TOPIC
+from steer_feedback.topics import ODOMETRY_TOPIC, RATE_TOPIC, SPEED_TOPIC
+from steer_feedback.topics import STEERING_JOINT_TOPIC, TWIST_TOPIC
 
 INPUT_TOPICS = {ANGLE: ANGLE_TOPIC, RATE: RATE_TOPIC, SPEED: SPEED_TOPIC,
                 ODOMETRY: ODOMETRY_TOPIC}
+# The topics of each source of each quantity (FeedbackLoop.sources).
+SOURCE_TOPICS = {
+    ('steer', 'topic'): f'{ANGLE_TOPIC}, {RATE_TOPIC}',
+    ('steer', 'joint_state'): STEERING_JOINT_TOPIC,
+    ('speed', 'topic'): SPEED_TOPIC,
+    ('speed', 'odometry'): ODOMETRY_TOPIC,
+    ('speed', 'twist'): TWIST_TOPIC,
+    ('motion', 'odometry'): ODOMETRY_TOPIC,
+    ('motion', 'twist'): TWIST_TOPIC,
+    ('hand_wheel', 'joint_state'): HAND_WHEEL_TOPIC,
+}
 HARDWARE_ID = 'steer_feedback'
 # Achieved share of loop.rate_hz below which the loop is WARN and ERROR.
 WARN_RATE, ERROR_RATE = 0.8, 0.5
@@ -58,33 +75,49 @@ def _level(status, level, message):
     return status
 
 
+@dataclass(slots=True)
+class InputCount:
+    """What the node took of one input topic, counted per message."""
+
+    accepted: int = 0  # taken by the loop, or ignored for another source
+    rejected: dict = field(default_factory=dict)  # reason -> count
+    time: float = None  # loop time of the latest accepted message [s]
+
+
+def _topic(name):
+    return INPUT_TOPICS.get(name, name)
+
+
 def waiting_inputs(loop):
     """Return the topics the model needs that have had no message yet."""
-    return [INPUT_TOPICS[name] for name in loop.last.stale
-            if loop.inputs[name].time is None]
+    return [_topic(name) for name in loop.last.stale
+            if name in loop.inputs and loop.inputs[name].time is None]
 
 
-def inputs_status(loop, window, tick_time, new_rejections, input_quiet,
-                  timeout):
+def inputs_status(loop, counts, window, tick_time, new_rejections,
+                  input_quiet, timeout):
     """
     Build the inputs status over a window: ERROR when ticks faded for them.
 
-    tick_time: the loop time of the latest tick [s] (ages are given at
-    it); input_quiet: steady seconds since the latest input message;
-    timeout: input.timeout [s].
+    counts: {topic: InputCount} of the node's inputs; tick_time: the loop
+    time of the latest tick [s] (ages are given at it); input_quiet:
+    steady seconds since the latest input message; timeout: input.timeout
+    [s].
     """
     status = _status('inputs')
     result = loop.last
-    for key, topic in INPUT_TOPICS.items():
-        state = loop.inputs[key]
-        age = 'never' if state.time is None or tick_time is None else \
-            f'{tick_time - state.time:.3f}'
+    keys = {topic: key for key, topic in INPUT_TOPICS.items()}
+    for topic, count in counts.items():
+        age = 'never' if count.time is None or tick_time is None else \
+            f'{tick_time - count.time:.3f}'
         _kv(status, f'{topic} age at the last tick [s]', age)
-        _kv(status, f'{topic} accepted', state.accepted)
-        _kv(status, f'{topic} rejected', sum(state.rejected.values()))
-        for reason, count in sorted(state.rejected.items()):
-            _kv(status, f'{topic} rejected: {reason}', count)
-        _kv(status, f'{topic} stale ticks', window.stale.get(key, 0))
+        _kv(status, f'{topic} accepted', count.accepted)
+        _kv(status, f'{topic} rejected', sum(count.rejected.values()))
+        for reason, number in sorted(count.rejected.items()):
+            _kv(status, f'{topic} rejected: {reason}', number)
+        if topic in keys:
+            _kv(status, f'{topic} stale ticks',
+                window.stale.get(keys[topic], 0))
     _kv(status, 'steer rate source', result.rate_source)
     _kv(status, 'slip source', result.slip_source)
     _kv(status, 'ticks faded for stale input', window.stale_ticks)
@@ -94,7 +127,7 @@ def inputs_status(loop, window, tick_time, new_rejections, input_quiet,
         return _level(status, WARN, 'waiting for the first message on '
                       + ', '.join(waiting) + '; output zero')
     if window.stale_ticks:
-        stale = ', '.join(INPUT_TOPICS[name] for name in sorted(window.stale))
+        stale = ', '.join(_topic(name) for name in sorted(window.stale))
         return _level(status, ERROR, f'stale in {window.stale_ticks} of '
                       f'{window.ticks} ticks ({stale}); output faded')
     if not window.ticks and input_quiet > timeout:
@@ -107,9 +140,49 @@ def inputs_status(loop, window, tick_time, new_rejections, input_quiet,
                   'inputs arriving; no tick to use them')
 
 
-def rejected_total(loop):
-    """Return the messages rejected on all inputs since start-up."""
-    return sum(sum(state.rejected.values()) for state in loop.inputs.values())
+def rejected_total(counts):
+    """Return the messages rejected on all inputs ({topic: InputCount})."""
+    return sum(sum(count.rejected.values()) for count in counts.values())
+
+
+def _source_topics(quantity, source):
+    return SOURCE_TOPICS.get((quantity, source), source)
+
+
+def sources_status(loop, tick_time):
+    """
+    Build the sources status: each quantity's source; WARN on a conflict.
+
+    For each quantity of loop.sources (at the latest tick's time,
+    tick_time [s]): the source in use, the setting (auto or pinned), the
+    sources heard within input.timeout and the messages ignored.  Two
+    sources publishing at once under auto, or a pinned source's rival
+    publishing, is a WARN that names both, never a silent mix.
+    """
+    status = _status('sources')
+    if tick_time is None:
+        return _level(status, OK, 'no tick yet')
+    conflicts, in_use = [], []
+    for quantity, source in loop.sources(tick_time).items():
+        _kv(status, f'{quantity} source', source.in_use)
+        _kv(status, f'{quantity} setting', source.setting)
+        _kv(status, f'{quantity} publishing',
+            ', '.join(source.publishing) or 'none')
+        for name, count in sorted(source.ignored.items()):
+            _kv(status, f'{quantity} ignored from {name}', count)
+        _kv(status, f'{quantity} conflict', source.conflict)
+        in_use.append(f'{quantity} from {source.in_use}')
+        if source.conflict:
+            heard = ' and '.join(
+                f'{name} ({_source_topics(quantity, name)})'
+                for name in source.publishing)
+            pinned = ('' if source.setting == 'auto' else
+                      f', pinned to {source.setting}')
+            conflicts.append(f'{quantity}: {heard} publish at once; '
+                             f'using {source.in_use}{pinned}')
+    if conflicts:
+        return _level(status, WARN, '; '.join(conflicts))
+    return _level(status, OK, ', '.join(in_use))
 
 
 def loop_status(loop, window, rate_hz, timeout, sim_time,

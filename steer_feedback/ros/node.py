@@ -16,11 +16,16 @@
 The steer_feedback node: a thin rclpy shell around FeedbackLoop.
 
 Subscribes  steering/angle, steering/rate, wheel/speed (std_msgs/Float64),
-            vehicle/odometry (nav_msgs/Odometry, optional).
-Publishes   steering/feedback_torque once per tick, and while someone
-            listens steering/contact_patch_moment, steering/road_wheel_moment
-            and steering/lateral_force (std_msgs/Float64); /diagnostics at
-            1 Hz.
+            steering/joint_states and handwheel/joint_states
+            (sensor_msgs/JointState), vehicle/odometry (nav_msgs/Odometry)
+            and vehicle/twist (geometry_msgs/TwistStamped); each optional
+            as the loop's sources allow (FeedbackLoop.sources).
+Publishes   steering/feedback_torque and steering/feedback_effort once per
+            tick, and while someone listens steering/contact_patch_moment,
+            steering/road_wheel_moment and steering/lateral_force
+            (std_msgs/Float64) and tire/front_left/wrench,
+            tire/front_right/wrench (geometry_msgs/WrenchStamped);
+            /diagnostics at 1 Hz.
 Services    ~/reset (std_srvs/Trigger), ~/enable (std_srvs/SetBool).
 Parameters  declared from steer_feedback.parameters, with descriptors.
 
@@ -30,7 +35,9 @@ ros/loop_statistics.py, and ros/main.py runs the node (executor, signals).
 
 import time
 
+from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import TwistStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
@@ -38,17 +45,31 @@ from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.duration import Duration
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool, Trigger
 
-from steer_feedback.feedback import ANGLE, FeedbackLoop, ODOMETRY, RATE, SPEED
+from steer_feedback.feedback import FeedbackLoop
+from steer_feedback.messages import message_handlers
 from steer_feedback.parameters import PARAMETERS, settings_from
 from steer_feedback.ros import diagnostics
-from steer_feedback.ros.diagnostics import INPUT_TOPICS
+from steer_feedback.ros.diagnostics import INPUT_TOPICS, InputCount
 from steer_feedback.ros.loop_statistics import LoopStatistics
-from steer_feedback.topics import LATERAL_FORCE_TOPIC, MOMENT_TOPIC
-from steer_feedback.topics import ROAD_WHEEL_MOMENT_TOPIC, TORQUE_TOPIC
+from steer_feedback.topics import ANGLE_TOPIC, EFFORT_TOPIC
+from steer_feedback.topics import HAND_WHEEL_TOPIC, LATERAL_FORCE_TOPIC
+from steer_feedback.topics import LEFT_WRENCH_TOPIC, MOMENT_TOPIC
+from steer_feedback.topics import ODOMETRY_TOPIC, RATE_TOPIC
+from steer_feedback.topics import RIGHT_WRENCH_TOPIC
+from steer_feedback.topics import ROAD_WHEEL_MOMENT_TOPIC, SPEED_TOPIC
+from steer_feedback.topics import STEERING_JOINT_TOPIC, TORQUE_TOPIC
+from steer_feedback.topics import TWIST_TOPIC
+
+# The message inputs' classes (steer_feedback.messages.MESSAGE_TYPES).
+MESSAGE_CLASSES = {STEERING_JOINT_TOPIC: JointState,
+                   HAND_WHEEL_TOPIC: JointState, ODOMETRY_TOPIC: Odometry,
+                   TWIST_TOPIC: TwistStamped}
 
 # Messages held per input between two ticks (DDS keep last), and the most a
 # tick takes of each.
@@ -57,8 +78,8 @@ INPUT_DEPTH = 10
 # faded torque goes out at this rate.
 WATCHDOG_PERIOD = 0.01
 
-__all__ = ['INPUT_TOPICS', 'MOMENT_TOPIC', 'SteerFeedbackNode',
-           'TORQUE_TOPIC']
+__all__ = ['EFFORT_TOPIC', 'INPUT_TOPICS', 'MOMENT_TOPIC',
+           'SteerFeedbackNode', 'TORQUE_TOPIC']
 
 
 def _descriptor(name, spec):
@@ -68,6 +89,11 @@ def _descriptor(name, spec):
     kind = spec.ros_type
     if kind == 'bool':
         descriptor.type = ParameterType.PARAMETER_BOOL
+    elif kind == 'double_array':
+        # each element in the range (rcl checks ranges of scalars only;
+        # the table checks the elements and the table as a whole)
+        descriptor.type = ParameterType.PARAMETER_DOUBLE_ARRAY
+        descriptor.additional_constraints = spec.constraints
     elif kind == 'string':
         descriptor.type = ParameterType.PARAMETER_STRING
         descriptor.additional_constraints = spec.constraints
@@ -83,13 +109,30 @@ def _descriptor(name, spec):
     return descriptor
 
 
+def _declared_value(name, spec):
+    """Return what declares the parameter: a Parameter of its ROS type."""
+    if spec.ros_type == 'double_array':
+        # rclpy types a value by its Python type (an empty list would be a
+        # byte array): the type is given, and the elements are floats.
+        return Parameter(name, Parameter.Type.DOUBLE_ARRAY,
+                         [float(v) for v in spec.default]).value
+    return spec.default
+
+
+def _plain(value):
+    """Return a parameter's value as the table takes it (arrays: tuples)."""
+    if value.__class__ in (list, tuple) or hasattr(value, 'typecode'):
+        return tuple(value)
+    return value
+
+
 class SteerFeedbackNode(Node):
     """Contact-patch friction steering feedback, served at loop.rate_hz."""
 
     def __init__(self, **kwargs):
         super().__init__('steer_feedback', **kwargs)
         for name, spec in PARAMETERS.items():
-            self.declare_parameter(name, spec.default,
+            self.declare_parameter(name, _declared_value(name, spec),
                                    _descriptor(name, spec))
         tire, config, self._rate_hz = settings_from(self._values())
         self.loop = FeedbackLoop(tire, config)
@@ -104,19 +147,36 @@ class SteerFeedbackNode(Node):
         qos_in = QoSProfile(depth=INPUT_DEPTH,
                             history=HistoryPolicy.KEEP_LAST,
                             reliability=ReliabilityPolicy.BEST_EFFORT)
-        handlers = {ANGLE: self.loop.on_angle, RATE: self.loop.on_rate,
-                    SPEED: self.loop.on_speed, ODOMETRY: self._on_odometry}
+        loop = self.loop
+        inputs = (  # topic, message type, its numbers to the loop
+            (ANGLE_TOPIC, Float64, lambda msg, now: loop.on_angle(
+                msg.data, now)),
+            (RATE_TOPIC, Float64, lambda msg, now: loop.on_rate(
+                msg.data, now)),
+            (SPEED_TOPIC, Float64, lambda msg, now: loop.on_speed(
+                msg.data, now)),
+        ) + tuple((topic, MESSAGE_CLASSES[topic], handler)
+                  for topic, handler in message_handlers(loop).items())
+        # What the node took of each input: accepted (taken, or ignored
+        # for another source), and rejected by reason, with its own
+        # reasons (a JointState without the joint) and the loop's.
+        self.input_counts = {topic: InputCount() for topic, _, _ in inputs}
         self._inputs = []  # (subscription handle, type, take(msg, now))
         taken = []
-        for key, topic in INPUT_TOPICS.items():
-            kind = Odometry if key == ODOMETRY else Float64
-            take = self._input_handler(topic, handlers[key])
+        for topic, kind, handler in inputs:
+            take = self._input_handler(topic, handler, kind is Float64)
             subscription = self.create_subscription(
                 kind, topic, self._dispatched(take), qos_in)
             self._inputs.append((subscription.handle, kind, take))
             taken.append(subscription)
         self._taken = frozenset(taken)
         self._torque_pub = self.create_publisher(Float64, TORQUE_TOPIC, 10)
+        self._effort_pub = self.create_publisher(Float64, EFFORT_TOPIC, 10)
+        self._wrench_pubs = (
+            self.create_publisher(WrenchStamped, LEFT_WRENCH_TOPIC, 10),
+            self.create_publisher(WrenchStamped, RIGHT_WRENCH_TOPIC, 10))
+        self._wrench_msgs = (WrenchStamped(), WrenchStamped())
+        self._effort_msg = Float64()
         self._moment_pub = self.create_publisher(Float64, MOMENT_TOPIC, 10)
         self._road_wheel_pub = self.create_publisher(
             Float64, ROAD_WHEEL_MOMENT_TOPIC, 10)
@@ -135,6 +195,7 @@ class SteerFeedbackNode(Node):
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._sim_time = self.get_parameter('use_sim_time').value
         self._time_base = 0
+        self._clock_ns = self._tick_ns = 0  # the latest clock reading [ns]
         self._tick_time = None  # the loop time of the latest tick
         # Steady times (time.perf_counter) of the latest tick and input.
         self._last_tick = self._last_input = time.perf_counter()
@@ -166,8 +227,9 @@ class SteerFeedbackNode(Node):
 
     # -- parameters ----------------------------------------------------------
     def _values(self, changes=()):
-        values = {name: self.get_parameter(name).value for name in PARAMETERS}
-        values.update({p.name: p.value for p in changes})
+        values = {name: _plain(self.get_parameter(name).value)
+                  for name in PARAMETERS}
+        values.update({p.name: _plain(p.value) for p in changes})
         return values
 
     def _validate_parameters(self, parameters):
@@ -200,32 +262,29 @@ class SteerFeedbackNode(Node):
     # -- inputs and services ---------------------------------------------
     def _now(self):
         clock = self.get_clock() if self._sim_time else self._steady
-        nanoseconds = clock.now().nanoseconds
+        self._clock_ns = nanoseconds = clock.now().nanoseconds
         if not self._time_base and nanoseconds:
             # Seconds from the first time seen: a double keeps nanoseconds
             # there, where epoch seconds (1.7e9) would round to 0.2 us.
             self._time_base = nanoseconds
         return (nanoseconds - self._time_base) * 1e-9
 
-    def _on_odometry(self, msg, now):
-        # The twist of nav_msgs/Odometry is in the child (vehicle) frame.
-        twist = msg.twist.twist
-        return self.loop.on_odometry(twist.linear.x, twist.linear.y,
-                                     twist.angular.z, now)
-
-    def _input_handler(self, topic, handler):
+    def _input_handler(self, topic, handler, scalar):
         logger = self.get_logger()
-        whole = handler == self._on_odometry  # the message, not its data
+        count = self.input_counts[topic]
 
         def take(msg, now):
-            value = msg if whole else msg.data
-            reason = handler(value, now)
-            if reason is not None:
-                shown = 'a message' if whole else repr(value)
-                logger.warning(
-                    f'rejected {topic} = {shown}: {reason} (counted; '
-                    'the last good value is held)',
-                    throttle_duration_sec=1.0)
+            reason = handler(msg, now)
+            if reason is None:
+                count.accepted += 1
+                count.time = now
+                return
+            rejected = count.rejected
+            rejected[reason] = rejected.get(reason, 0) + 1
+            shown = repr(msg.data) if scalar else 'a message'
+            logger.warning(
+                f'rejected {topic} = {shown}: {reason} (counted; '
+                'the last good value is held)', throttle_duration_sec=1.0)
         return take
 
     def _dispatched(self, take):
@@ -275,12 +334,15 @@ class SteerFeedbackNode(Node):
                     'ticks again: the torque fades back in',
                     throttle_duration_sec=1.0)
         now = self._tick_time = self._now()
+        self._tick_ns = self._clock_ns
         if self.take_inputs(now):
             self._last_input = start
         loop = self.loop
         result = loop.tick(now)
         self._torque_msg.data = result.torque
         self._torque_pub.publish(self._torque_msg)
+        self._effort_msg.data = result.effort
+        self._effort_pub.publish(self._effort_msg)
         # The moment is for people and recorders: a DDS write only when
         # someone listens (the check costs a twentieth of the write).
         if self._moment_pub.get_subscription_count():
@@ -292,6 +354,8 @@ class SteerFeedbackNode(Node):
         if self._lateral_force_pub.get_subscription_count():
             self._moment_msg.data = result.lateral_force
             self._lateral_force_pub.publish(self._moment_msg)
+        if result.left is not None:
+            self._publish_wrenches(result)
         stale = result.stale
         self.stats.add(start, time.perf_counter(), 1.0 / self._rate_hz,
                        stale, stale and any(
@@ -300,6 +364,32 @@ class SteerFeedbackNode(Node):
         if result.rate_source != self._source:
             self._source = result.rate_source
             self.get_logger().info(f'steer rate source: {self._source}')
+
+    def _publish_wrenches(self, result):
+        """Publish each tire's wrench in its wheel's frame, if listened to."""
+        config, stamp = self.loop.config, None
+        for publisher, msg, tire, frame in zip(
+                self._wrench_pubs, self._wrench_msgs,
+                (result.left, result.right),
+                (config.left_wheel_frame, config.right_wheel_frame)):
+            if tire is None or not publisher.get_subscription_count():
+                continue
+            if stamp is None:  # the tick's time on the node's ROS clock
+                stamp = self._tick_stamp()
+            msg.header.stamp = stamp
+            msg.header.frame_id = frame
+            msg.wrench.force.y = tire.side_force
+            msg.wrench.force.z = tire.vertical_load
+            msg.wrench.torque.z = tire.steering_axis_moment
+            publisher.publish(msg)
+
+    def _tick_stamp(self):
+        """Return the stamp of the latest tick (builtin_interfaces/Time)."""
+        if self._sim_time:  # the /clock time the tick ran at
+            seconds, nanoseconds = divmod(self._tick_ns, 10 ** 9)
+            return Time(sec=seconds, nanosec=nanoseconds)
+        # on wall time the loop runs on the steady clock: the ROS time now
+        return self.get_clock().now().to_msg()
 
     def _on_watchdog(self):
         """Fade out on the steady clock while simulated time is stuck."""
@@ -343,26 +433,32 @@ class SteerFeedbackNode(Node):
         self._timer.cancel()
         self._watchdog.cancel()
 
+    def _publish_command(self, torque, effort):
+        self._torque_msg.data = torque
+        self._torque_pub.publish(self._torque_msg)
+        self._effort_msg.data = effort
+        self._effort_pub.publish(self._effort_msg)
+
     def fade_out(self, dt):
         """Publish the loop's torque faded out over dt [s]; return it."""
-        self._torque_msg.data = torque = self.loop.fade_out(dt)
-        self._torque_pub.publish(self._torque_msg)
+        torque = self.loop.fade_out(dt)
+        self._publish_command(torque, self.loop.last.effort)
         return torque
 
     def publish_zero(self):
         """Stop the loop and command zero torque, the wheel's last message."""
         self.stop_ticking()
-        self._torque_msg.data = self.loop.shutdown_torque()
-        self._torque_pub.publish(self._torque_msg)
+        self._publish_command(self.loop.shutdown_torque(), 0.0)
 
     def zero_acknowledged(self, timeout):
         """Wait up to timeout [s] for reliable subscribers to ack the zero."""
-        return self._torque_pub.wait_for_all_acked(
-            Duration(nanoseconds=int(timeout * 1e9)))
+        wait = Duration(nanoseconds=int(timeout * 1e9))
+        return (self._torque_pub.wait_for_all_acked(wait)
+                and self._effort_pub.wait_for_all_acked(wait))
 
     # -- diagnostics ---------------------------------------------------------
     def _publish_diagnostics(self):
-        rejected = diagnostics.rejected_total(self.loop)
+        rejected = diagnostics.rejected_total(self.input_counts)
         new_rejections = rejected - self.stats.reported_rejections
         self.stats.reported_rejections = rejected
         window = self.stats.take()
@@ -372,8 +468,10 @@ class SteerFeedbackNode(Node):
         array.header.stamp = self.get_clock().now().to_msg()
         array.status = [
             diagnostics.inputs_status(
-                self.loop, window, self._tick_time, new_rejections,
-                time.perf_counter() - self._last_input, timeout),
+                self.loop, self.input_counts, window, self._tick_time,
+                new_rejections, time.perf_counter() - self._last_input,
+                timeout),
+            diagnostics.sources_status(self.loop, self._tick_time),
             diagnostics.loop_status(self.loop, window, self._rate_hz,
                                     timeout, self._sim_time, stalled_for),
             diagnostics.output_status(self.loop, stalled_for is not None),

@@ -506,7 +506,8 @@ def test_diagnostics_report_inputs_loop_output_and_model(
     statuses = {s.name: s for s in arrays[-1].status}
     assert set(statuses) == {
         'steer_feedback: inputs', 'steer_feedback: loop',
-        'steer_feedback: output', 'steer_feedback: model'}
+        'steer_feedback: output', 'steer_feedback: model',
+        'steer_feedback: sources'}
     values = {s.name: {kv.key: kv.value for kv in s.values}
               for s in arrays[-1].status}
     model = values['steer_feedback: model']
