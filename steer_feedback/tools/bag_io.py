@@ -13,14 +13,19 @@
 # limitations under the License.
 
 """
-Read and write the node's Float64 topics in rosbag2 bags, without ROS.
+Read and write the node's topics in rosbag2 bags, without ROS.
 
 Through rosbags' public API: rosbags.rosbag2.Reader and Writer, and the
 Jazzy typestore for messages that are not plain little- or big-endian
 CDR.  The Float64 payloads (a 4-byte CDR header and the double) are
 packed and unpacked here with numpy, many at a time.  For MCAP bags with
 the rosbags release it knows, bag_fastpath reads and writes the messages
-in bulk instead, with the same results (see there why).
+in bulk instead, with the same results (see there why).  The inputs of
+other types (sensor_msgs/JointState, nav_msgs/Odometry,
+geometry_msgs/TwistStamped: topic_map.MESSAGE_INPUTS) are deserialised
+by rosbags' Jazzy typestore and kept with their CDR bytes
+(MessageSeries); a bag with messages of those types is written through
+rosbags' public Writer.
 
 Read: a bag directory with metadata.yaml as ``ros2 bag record`` writes it
 (MCAP or sqlite3 storage), or a bare ``.mcap`` / ``.db3`` file.  Write: a
@@ -46,10 +51,15 @@ import tempfile
 import numpy as np
 from steer_feedback.tools import bag_fastpath
 from steer_feedback.tools.errors import ToolError
-from steer_feedback.tools.topic_map import INPUTS, match_topics
+from steer_feedback.tools.topic_map import ALL_INPUTS, match_topics
+from steer_feedback.tools.topic_map import INPUTS  # noqa: F401 - re-export
+from steer_feedback.tools.topic_map import MESSAGE_INPUTS
 from steer_feedback.topics import ANGLE_TOPIC, RATE_TOPIC, SPEED_TOPIC
+from steer_feedback.topics import ODOMETRY_TOPIC, STEERING_JOINT_TOPIC
+from steer_feedback.topics import TWIST_TOPIC
 
 FLOAT64 = 'std_msgs/msg/Float64'
+WRENCH = 'geometry_msgs/msg/WrenchStamped'
 STORAGES = ('mcap', 'sqlite3')
 # std_msgs/msg/Float64 in CDR: a 4-byte encapsulation header (a 2-byte
 # representation id, 0x0001 little endian or 0x0000 big endian, and 2 option
@@ -104,6 +114,41 @@ def decode_float64(payload):
     return values, others
 
 
+def wrench_cdr(stamps, frame, force_y, force_z, torque_z):
+    """
+    Serialize geometry_msgs/msg/WrenchStamped messages in bulk: [bytes].
+
+    stamps [ns] go to header.stamp, frame to header.frame_id; the other
+    components are zero.  One message is serialised by rosbags' typestore
+    and the rest laid out from it: the stamp right after the 4-byte
+    encapsulation header, the six doubles (force, torque) last.
+    """
+    store = _typestore()
+    types = store.types
+    template = types['geometry_msgs/msg/WrenchStamped'](
+        header=types['std_msgs/msg/Header'](
+            stamp=types['builtin_interfaces/msg/Time'](sec=0, nanosec=0),
+            frame_id=frame),
+        wrench=types['geometry_msgs/msg/Wrench'](
+            force=types['geometry_msgs/msg/Vector3'](x=0.0, y=0.0, z=0.0),
+            torque=types['geometry_msgs/msg/Vector3'](x=0.0, y=0.0, z=0.0)))
+    data = bytes(store.serialize_cdr(template, WRENCH))
+    if data[:4] != _CDR_LE:  # pragma: no cover - rosbags writes LE
+        raise BagError(f'unexpected CDR header {data[:4]!r} of {WRENCH}')
+    size = len(data)
+    records = np.frombuffer(data * len(stamps), np.uint8).reshape(
+        len(stamps), size).copy()
+    stamps = np.asarray(stamps, dtype=np.int64)
+    seconds, nanoseconds = np.divmod(stamps, 10 ** 9)
+    records[:, 4:8] = seconds.astype('<i4').view(np.uint8).reshape(-1, 4)
+    records[:, 8:12] = nanoseconds.astype('<u4').view(np.uint8).reshape(
+        -1, 4)
+    doubles = np.zeros((len(stamps), 6), '<f8')
+    doubles[:, 1], doubles[:, 2], doubles[:, 5] = force_y, force_z, torque_z
+    records[:, size - 48:] = doubles.view(np.uint8).reshape(-1, 48)
+    return [row.tobytes() for row in records]
+
+
 @dataclass
 class Series:
     """One topic: stamps [ns, int64] and values (float64), in time order."""
@@ -116,6 +161,24 @@ class Series:
 
 
 @dataclass
+class MessageSeries:
+    """
+    One topic of another type: stamps [ns], messages, in time order.
+
+    messages: rosbags' deserialised messages (the field names of rclpy's);
+    raw: their CDR bytes as recorded, to write or publish them unchanged.
+    """
+
+    topic: str
+    recorded: str
+    msgtype: str
+    stamps: np.ndarray
+    messages: list
+    raw: list
+    reordered: int = 0
+
+
+@dataclass
 class BagContents:
     """The node's topics found in a bag, and what else the bag holds."""
 
@@ -124,12 +187,20 @@ class BagContents:
     other_topics: dict = field(default_factory=dict)  # name -> msgtype
     storage: str = ''
     read_by: str = ''  # 'fastpath' (bag_fastpath) or 'rosbags' (public API)
+    messages: dict = field(default_factory=dict)  # topic -> MessageSeries
 
     @property
     def start(self):
         """Earliest stamp [ns] of the series read, or None."""
-        stamps = [s.stamps[0] for s in self.series.values() if len(s.stamps)]
+        stamps = [s.stamps[0] for s in (*self.series.values(),
+                                        *self.messages.values())
+                  if len(s.stamps)]
         return int(min(stamps)) if stamps else None
+
+    def has_messages(self, topic):
+        """Return whether ``topic`` (of either kind) has messages."""
+        found = self.series.get(topic) or self.messages.get(topic)
+        return found is not None and len(found.stamps) > 0
 
 
 def _check_path(path):
@@ -193,15 +264,17 @@ def _rosbags_reading(path):
 
 def read_topics(path, wanted, topic_map=None, required=()):
     """
-    Read std_msgs/Float64 topics ``wanted`` from the bag at ``path``.
+    Read topics ``wanted`` from the bag at ``path``.
 
-    Returns BagContents whose series hold each wanted topic that was found
-    (under its node name), in recorded time order: messages that the file
-    holds out of time order are sorted (stable), and counted in
+    Returns BagContents whose series hold each wanted std_msgs/Float64
+    topic that was found (under its node name), and whose messages hold
+    each wanted topic of MESSAGE_INPUTS (JointState, Odometry,
+    TwistStamped), in recorded time order: messages that the file holds
+    out of time order are sorted (stable), and counted in
     Series.reordered.  A wanted topic of another message type is an error;
     topics not wanted are never decoded (any type is fine).  ``required``
-    lists topics that must be present; a missing one is an error naming
-    the topics the bag has.
+    lists topics that must be present, or tuples of topics one of which
+    must be; a missing one is an error naming the topics the bag has.
     """
     from rosbags.rosbag2 import Reader
     path = _check_path(path)
@@ -211,15 +284,23 @@ def read_topics(path, wanted, topic_map=None, required=()):
         reader.open()
     try:
         used = _select(contents, reader, path, wanted, topic_map, required)
+        typed = {recorded: topic for recorded, topic in used.items()
+                 if topic in MESSAGE_INPUTS}
+        used = {recorded: topic for recorded, topic in used.items()
+                if recorded not in typed}
         parts = bag_fastpath.read_float64(reader, used)
         contents.read_by = 'fastpath' if parts is not None else 'rosbags'
         if parts is None:
             parts = _read_messages(reader, used, path)
+        typed_parts = _read_messages(reader, typed, path) if typed else {}
     finally:
         with _rosbags_reading(path):
             reader.close()
     for recorded, topic in used.items():
         contents.series[topic] = _series(topic, recorded, parts[topic], path)
+    for recorded, topic in typed.items():
+        contents.messages[topic] = _message_series(
+            topic, recorded, typed_parts[topic], path)
     return contents
 
 
@@ -232,15 +313,21 @@ def _select(contents, reader, path, wanted, topic_map, required):
                                     + connection.msgcount)
     found = match_topics(types, wanted, topic_map)
     for topic, recorded in found.items():
-        if recorded is not None and types[recorded] != {FLOAT64}:
+        kind = MESSAGE_INPUTS.get(topic, FLOAT64)
+        if recorded is not None and types[recorded] != {kind}:
             raise BagError(
                 f'{path}: {recorded} has message type '
                 f'{", ".join(sorted(types[recorded]))}; {topic} must be '
-                f'{FLOAT64}')
-    for topic in required:
-        if found.get(topic) is None or not counts.get(found[topic]):
+                f'{kind}')
+    for group in required:
+        group = (group,) if isinstance(group, str) else tuple(group)
+        if not any(found.get(topic) is not None and counts.get(found[topic])
+                   for topic in group):
+            topic = group[0]
             what = ('has no messages' if found.get(topic)
                     else 'is not in the bag')
+            if len(group) > 1:
+                what += f' (nor has {" or ".join(group[1:])} any)'
             listing = ', '.join(
                 f'{name} ({"/".join(sorted(kinds))}, '
                 f'{counts.get(name, 0)} messages)'
@@ -280,6 +367,32 @@ def _read_messages(reader, used, path):
         rows = np.flatnonzero(np.isin(ids, mine))
         parts[topic] = [(stamps[rows], [blobs[i] for i in rows.tolist()])]
     return parts
+
+
+def _message_series(topic, recorded, pieces, path):
+    """One MessageSeries, its messages deserialised by the typestore."""
+    ((stamps, raw),) = pieces
+    kind = MESSAGE_INPUTS[topic]
+    store = _typestore()
+    messages = []
+    keep = messages.append
+    for i, data in enumerate(raw):
+        try:
+            keep(store.deserialize_cdr(bytes(data), kind))
+        except Exception as error:  # noqa: B902 - any decoding failure
+            raise BagError(
+                f'{path}: message {i} of {recorded} ({kind}) cannot be '
+                f'decoded: {error}') from None
+    raw = [bytes(data) for data in raw]
+    reordered = 0
+    if len(stamps) > 1 and np.any(np.diff(stamps) < 0):
+        order = np.argsort(stamps, kind='stable')
+        reordered = int(np.count_nonzero(order != np.arange(len(order))))
+        stamps = stamps[order]
+        messages = [messages[i] for i in order.tolist()]
+        raw = [raw[i] for i in order.tolist()]
+    return MessageSeries(topic, recorded, kind, stamps, messages, raw,
+                         reordered)
 
 
 def _series(topic, recorded, pieces, path):
@@ -335,29 +448,34 @@ def read_inputs(path, topic_map=None, rate_source='auto'):
     """
     Read the node's input topics; BagError if they cannot feed the node.
 
-    wheel/speed is required; so is steering/rate for rate_source 'topic'
-    and steering/angle for 'angle'; for 'auto', either of the two.
+    A speed is required (wheel/speed, vehicle/odometry or vehicle/twist),
+    and a steer angle or rate (steering/rate, steering/angle or
+    steering/joint_states); steering/rate for rate_source 'topic' and
+    steering/angle for 'angle'.
     """
-    required = [SPEED_TOPIC]
+    required = [(SPEED_TOPIC, ODOMETRY_TOPIC, TWIST_TOPIC)]
     if rate_source == 'topic':
         required.append(RATE_TOPIC)
     elif rate_source == 'angle':
         required.append(ANGLE_TOPIC)
-    contents = read_topics(path, INPUTS, topic_map, required)
-    if not any(topic in contents.series
-               and len(contents.series[topic].stamps)
-               for topic in (RATE_TOPIC, ANGLE_TOPIC)):
+    contents = read_topics(path, ALL_INPUTS, topic_map, required)
+    if not any(contents.has_messages(topic)
+               for topic in (RATE_TOPIC, ANGLE_TOPIC, STEERING_JOINT_TOPIC)):
         raise BagError(
-            f'{path}: neither {RATE_TOPIC} nor {ANGLE_TOPIC} has messages: '
-            'the node would have no steer rate (map one with --topic-map)')
+            f'{path}: neither {RATE_TOPIC} nor {ANGLE_TOPIC} nor '
+            f'{STEERING_JOINT_TOPIC} has messages: the node would have no '
+            'steer rate (map one with --topic-map)')
     return contents
 
 
-def write_bag(path, series, storage='mcap', custom_data=None):
+def write_bag(path, series, storage='mcap', custom_data=None, messages=()):
     """
-    Write Float64 series to a new bag at ``path``.
+    Write Float64 series (and messages of other types) to a new bag.
 
-    series: iterable of (topic, stamps [ns], values).  Topics are written
+    series: iterable of (topic, stamps [ns], values); messages: iterable
+    of (topic, message type, stamps [ns], CDR bytes of each), written
+    after the Float64 series at equal stamps, through rosbags' public
+    Writer.  Topics are written
     fully qualified (leading slash).  A path ending in '.mcap' gives a bare
     MCAP file; otherwise a bag directory with metadata.yaml in ``storage``
     ('mcap' or 'sqlite3').  Messages go in time order (equal stamps in the
@@ -382,8 +500,14 @@ def write_bag(path, series, storage='mcap', custom_data=None):
     if any(len(s) and s.min() < 0 for _, s, _ in series):
         raise BagError(f'{path}: cannot write stamps before 1970 (negative '
                        'nanoseconds)')
+    messages = [(t, kind, np.asarray(s, dtype=np.int64), list(raw))
+                for t, kind, s, raw in messages]
+    if any(len(s) and s.min() < 0 for _, _, s, _ in messages):
+        raise BagError(f'{path}: cannot write stamps before 1970 (negative '
+                       'nanoseconds)')
     plugin = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
-    writer_class = bag_fastpath.writer_class(storage) or Writer
+    writer_class = (bag_fastpath.writer_class(storage) if not messages
+                    else None) or Writer
     work = Path(tempfile.mkdtemp(prefix='.' + path.name + '.', dir=parent))
     try:
         bag_dir = work / 'bag'
@@ -394,7 +518,13 @@ def write_bag(path, series, storage='mcap', custom_data=None):
             connections = [writer.add_connection(
                 '/' + t.lstrip('/'), FLOAT64, msgdef=FLOAT64_MSGDEF,
                 rihs01=FLOAT64_RIHS01) for t, _, _ in series]
-            if series:
+            if messages:
+                store = _typestore()
+                connections += [writer.add_connection(
+                    '/' + t.lstrip('/'), kind, typestore=store)
+                    for t, kind, _, _ in messages]
+                _write_mixed(writer, connections, series, messages)
+            elif series:
                 _write_messages(writer, connections, series)
         if bare:
             (inner,) = bag_dir.glob('*.mcap')
@@ -423,6 +553,26 @@ def _write_messages(writer, connections, series):
     write = writer.write
     for i, stamp, blob in zip(which.tolist(), stamps.tolist(), data.tolist()):
         write(connections[i], stamp, blob)
+
+
+def _write_mixed(writer, connections, series, messages):
+    """Float64 series and typed messages, in time order (stable)."""
+    stamps = np.concatenate([s for _, s, _ in series]
+                            + [s for _, _, s, _ in messages]
+                            + [np.empty(0, np.int64)])
+    blobs = []
+    for _, _, values in series:
+        blobs += [bytes(b) for b in float64_cdr_array(values).tolist()]
+    for _, _, _, raw in messages:
+        blobs += raw
+    which = np.concatenate(
+        [np.full(len(s), i, dtype=np.int64)
+         for i, s in enumerate([s for _, s, _ in series]
+                               + [s for _, _, s, _ in messages])]
+        + [np.empty(0, np.int64)])
+    write = writer.write
+    for k in np.argsort(stamps, kind='stable').tolist():
+        write(connections[which[k]], int(stamps[k]), blobs[k])
 
 
 def remove_output(path):

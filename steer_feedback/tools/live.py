@@ -18,8 +18,10 @@ The live replay: a bag's inputs published into a running node over DDS.
 LiveReplay waits for the node (its subscriptions and publishers), then
 publishes each input at its recorded time relative to the first, with
 /clock every 1/clock_hz s of bag time when clock_hz is given (for a node
-with use_sim_time), and records the node's two outputs, stamped on the
-bag's time base when they arrive.  It counts, from the node's
+with use_sim_time), and records the node's outputs (the Float64 topics,
+and the tires' WrenchStamped as their CDR bytes), stamped on the bag's
+time base when they arrive.  The JointState, Odometry and TwistStamped
+inputs are published as the bag holds them, byte for byte.  It counts, from the node's
 /diagnostics, how many of the inputs the node took.  See docs/replay.md.
 """
 
@@ -30,10 +32,13 @@ import threading
 import time
 
 import numpy as np
+from steer_feedback.tools.bag_io import WRENCH
 from steer_feedback.tools.errors import ToolError
 from steer_feedback.tools.timeline import CLOCK_KIND, clock_times
 from steer_feedback.tools.timeline import merged_inputs
-from steer_feedback.tools.topic_map import INPUTS, OUTPUTS
+from steer_feedback.tools.topic_map import ALL_INPUTS, INPUTS
+from steer_feedback.tools.topic_map import MESSAGE_INPUTS, OUTPUTS
+from steer_feedback.tools.topic_map import WRENCH_OUTPUTS
 
 
 class LiveError(ToolError):
@@ -57,11 +62,13 @@ class LiveReplay:
         self.ros_args = ros_args or []
         self.log = log or (lambda text: print(text, file=sys.stderr))
         self.outputs = {topic: ([], []) for topic in OUTPUTS}
+        # {topic: ([stamps], [CDR bytes])} of the tires' wrenches
+        self.wrenches = {topic: ([], []) for topic in WRENCH_OUTPUTS}
         self.late_max = 0.0  # s, worst lateness of a publication
         self.published = 0
         self.heard = 0  # output messages received, before playback too
         self.last_published = None  # ns, stamp of the last input sent
-        self.sent = dict.fromkeys(INPUTS, 0)
+        self.sent = dict.fromkeys(ALL_INPUTS, 0)
         self.delivered = None  # {topic: messages the node took}, if known
         self.interrupted = False
         self._counts = None  # (monotonic time, {topic: taken}) from the node
@@ -87,13 +94,24 @@ class LiveReplay:
                 values.append(msg.data)
         return callback
 
+    def _wrench_recorder(self, topic):
+        # Raw: the CDR bytes go to the output bag as they came.
+        stamps, raw = self.wrenches[topic]
+
+        def callback(data):
+            stamp = self._stamp()
+            if stamp is not None:
+                stamps.append(stamp)
+                raw.append(bytes(data))
+        return callback
+
     def _on_diagnostics(self, msg):
         # The node's 'inputs' status counts the messages it took of each
         # input, accepted or rejected (README, Diagnostics).
         for status in msg.status:
             values = {kv.key: kv.value for kv in status.values}
             counts = {}
-            for topic in INPUTS:
+            for topic in ALL_INPUTS:
                 try:
                     counts[topic] = (int(values[f'{topic} accepted'])
                                      + int(values[f'{topic} rejected']))
@@ -110,8 +128,14 @@ class LiveReplay:
         from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
         from rclpy.signals import SignalHandlerOptions
         from diagnostic_msgs.msg import DiagnosticArray
+        from geometry_msgs.msg import TwistStamped, WrenchStamped
+        from nav_msgs.msg import Odometry
         from rosgraph_msgs.msg import Clock
+        from sensor_msgs.msg import JointState
         from std_msgs.msg import Float64
+        classes = {'sensor_msgs/msg/JointState': JointState,
+                   'nav_msgs/msg/Odometry': Odometry,
+                   'geometry_msgs/msg/TwistStamped': TwistStamped}
 
         rclpy.init(args=['replay', '--ros-args'] + self.ros_args,
                    signal_handler_options=SignalHandlerOptions.NO)
@@ -126,9 +150,17 @@ class LiveReplay:
             present = [t for t in INPUTS if t in self.contents.series]
             publishers = {t: node.create_publisher(Float64, t, 100)
                           for t in present}
+            publishers.update({
+                t: node.create_publisher(classes[kind], t, 100)
+                for t, kind in MESSAGE_INPUTS.items()
+                if t in self.contents.messages})
             subscriptions = {t: node.create_subscription(
                 Float64, t, self._recorder(t), reliable)
                 for t in OUTPUTS}
+            for topic in WRENCH_OUTPUTS:  # not awaited: steering_system
+                node.create_subscription(
+                    WrenchStamped, topic, self._wrench_recorder(topic),
+                    reliable, raw=True)
             clock_pub = (node.create_publisher(Clock, '/clock', 10)
                          if self.clock_hz is not None else None)
             node.create_subscription(DiagnosticArray, '/diagnostics',
@@ -160,6 +192,18 @@ class LiveReplay:
             keep = (stamps >= self._start) & (stamps <= end)
             received[topic] = (stamps[keep], values[keep])
         return received
+
+    def wrench_messages(self):
+        """Return the wrenches received as (topic, type, stamps, CDR)."""
+        end = int(self._last_stamp)
+        typed = []
+        for topic, (stamps, raw) in self.wrenches.items():
+            keep = [i for i, stamp in enumerate(stamps)
+                    if self._start <= stamp <= end]
+            typed.append((topic, WRENCH, np.asarray(
+                [stamps[i] for i in keep], dtype=np.int64),
+                [raw[i] for i in keep]))
+        return typed
 
     def _on_sigint(self, signum, frame):
         self.interrupted = True
@@ -241,8 +285,12 @@ class LiveReplay:
             else:
                 time.sleep(0.02)
         before = self._counts
-        topic_pubs = [publishers.get(t) for t in INPUTS]
-        sent = [0, 0, 0]
+        topic_pubs = [publishers.get(t) for t in ALL_INPUTS]
+        raw = [None] * len(INPUTS) + [
+            self.contents.messages[t].raw if t in self.contents.messages
+            else None for t in MESSAGE_INPUTS]
+        floats = len(INPUTS)
+        sent = [0] * len(ALL_INPUTS)
         msg = float64()
         late_max = 0.0
         perf, sleep = time.perf_counter, time.sleep
@@ -269,12 +317,15 @@ class LiveReplay:
                 if self.lockstep and moved:  # the clock moved: a tick
                     wall0 += self._await_tick(heard)
             else:
-                msg.data = value
-                topic_pubs[kind].publish(msg)
+                if kind < floats:
+                    msg.data = value
+                    topic_pubs[kind].publish(msg)
+                else:  # the recorded CDR bytes
+                    topic_pubs[kind].publish(raw[kind][int(value)])
                 sent[kind] += 1
                 self.last_published = stamp
         self.late_max = late_max
-        self.sent = dict(zip(INPUTS, sent))
+        self.sent = dict(zip(ALL_INPUTS, sent))
         self.published = sum(sent)
         tail_end = time.monotonic() + self.tail
         while time.monotonic() < tail_end and not self.interrupted:
@@ -290,7 +341,7 @@ class LiveReplay:
             counts = self._counts
             if counts[0] > after:
                 self.delivered = {t: counts[1][t] - before[1][t]
-                                  for t in INPUTS}
+                                  for t in ALL_INPUTS}
                 return
             time.sleep(0.02)
 
@@ -314,7 +365,8 @@ class LiveReplay:
         """Return {topic: inputs sent that the node did not take}, or None."""
         if self.delivered is None:
             return None
-        return {t: max(0, self.sent[t] - self.delivered[t]) for t in INPUTS}
+        return {t: max(0, self.sent[t] - self.delivered[t])
+                for t in ALL_INPUTS}
 
     def published_until(self):
         """Return the last input stamp to write: None for all, or the last."""

@@ -15,10 +15,12 @@
 """
 The offline replay: the node's FeedbackLoop over a bag's input messages.
 
-Messages are fed through on_angle/on_rate/on_speed in recorded time
-order, and tick() runs every 1/rate_hz s of the bag's time base from the
-first input message on; a tick due before a message's stamp runs before
-that message is fed (so a tick at a message's instant sees it).  With
+Messages are fed through on_angle/on_rate/on_speed, and the JointState,
+Odometry and TwistStamped inputs through steer_feedback.messages (as the
+node reads them), in recorded time order, and tick() runs every
+1/rate_hz s of the bag's time base from the first input message on; a
+tick due before a message's stamp runs before that message is fed (so a
+tick at a message's instant sees it).  With
 clock_hz, the replay models instead a node with use_sim_time fed by a
 /clock at that rate, as ``replay live --clock`` drives it.  No DDS, no
 wall clock: the same bag and settings always give the same result.
@@ -38,11 +40,14 @@ import time
 import numpy as np
 from steer_feedback.feedback import (ANGLE, FeedbackLoop,
                                      REPORTED_RATE_SOURCES)
+from steer_feedback.messages import message_handlers
 from steer_feedback.tools.timeline import (clock_times, INPUT_KINDS,
                                            merged_inputs, periodic_until)
-from steer_feedback.tools.topic_map import INPUTS
-from steer_feedback.topics import LATERAL_FORCE_TOPIC, MOMENT_TOPIC
-from steer_feedback.topics import ROAD_WHEEL_MOMENT_TOPIC, TORQUE_TOPIC
+from steer_feedback.tools.topic_map import INPUTS, MESSAGE_INPUTS
+from steer_feedback.tools.topic_map import WRENCH_OUTPUTS
+from steer_feedback.topics import EFFORT_TOPIC, LATERAL_FORCE_TOPIC
+from steer_feedback.topics import MOMENT_TOPIC, ROAD_WHEEL_MOMENT_TOPIC
+from steer_feedback.topics import TORQUE_TOPIC
 
 # What TickResult.rate_source says; ReplayResult.rate_source holds the index.
 TICK_RATE_SOURCES = REPORTED_RATE_SOURCES
@@ -67,13 +72,26 @@ class ReplayResult:
     rejected: dict = field(default_factory=dict)  # topic -> {reason: n}
     clock_resets: int = 0
     seconds: float = 0.0  # wall time of replay(): merge, loop, columns
+    effort: np.ndarray = None  # [-1, 1], steering/feedback_effort
+    # Per tire, {topic: (stamps [ns], side force [N], vertical load [N],
+    # moment about the steering axis [N m])} at the ticks that had it
+    # (TickResult.left, .right; none with model.steering_system off).
+    tires: dict = field(default_factory=dict)
+    frames: tuple = ('', '')  # the wheels' frames (output.*_wheel_frame)
 
     def outputs(self):
         """Return the node's Float64 outputs, {topic: (stamps, values)}."""
         return {TORQUE_TOPIC: (self.stamps, self.torque),
                 MOMENT_TOPIC: (self.stamps, self.moment),
                 ROAD_WHEEL_MOMENT_TOPIC: (self.stamps, self.road_wheel_moment),
-                LATERAL_FORCE_TOPIC: (self.stamps, self.lateral_force)}
+                LATERAL_FORCE_TOPIC: (self.stamps, self.lateral_force),
+                EFFORT_TOPIC: (self.stamps, self.effort)}
+
+    def wrenches(self):
+        """Return {topic: (stamps, frame, force y, force z, torque z)}."""
+        return {topic: (stamps, frame, side, load, moment)
+                for (topic, (stamps, side, load, moment)), frame
+                in zip(self.tires.items(), self.frames)}
 
 
 def replay(contents, tire, config, rate_hz, clock_hz=None):
@@ -89,20 +107,51 @@ def replay(contents, tire, config, rate_hz, clock_hz=None):
     stamps, kinds, values = merged_inputs(contents)
     start, end = int(stamps[0]), int(stamps[-1])
     loop = FeedbackLoop(tire, config)
+    rejected = {}  # message topic -> {reason: count}
+    feed = _feeders(loop, contents, rejected)
     with _collector_paused():
         if clock_hz is None:
             ticks = periodic_until(start, end, rate_hz)
-            results, angles = _run_ticks(loop, stamps, kinds, values, ticks,
-                                         start)
+            results, angles = _run_ticks(loop, feed, stamps, kinds, values,
+                                         ticks, start)
         else:
             ticks, results, angles = _run_clock(
-                loop, stamps, kinds, values, rate_hz, clock_hz, start, end)
-        result = _result(loop, ticks, results, angles, start, len(stamps))
+                loop, feed, stamps, kinds, values, rate_hz, clock_hz, start,
+                end)
+        result = _result(loop, ticks, results, angles, start, len(stamps),
+                         rejected)
     result.seconds = time.perf_counter() - began
     return result
 
 
-def _run_ticks(loop, stamps, kinds, values, ticks, start):
+def _feeders(loop, contents, rejected):
+    """
+    Return the feed of each kind code: feed[kind](value, now).
+
+    The Float64 inputs go to on_angle, on_rate, on_speed; a message
+    input's value is its index, the message goes through its handler of
+    steer_feedback.messages, and what it refuses is counted in
+    rejected[topic][reason] (the loop counts the Float64 refusals).
+    """
+    feed = [loop.on_angle, loop.on_rate, loop.on_speed]
+    handlers = message_handlers(loop)
+    for topic in MESSAGE_INPUTS:
+        series = contents.messages.get(topic)
+        messages = series.messages if series is not None else ()
+        feed.append(_message_feed(handlers[topic], messages,
+                                  rejected.setdefault(topic, {})))
+    return tuple(feed)
+
+
+def _message_feed(handler, messages, counts):
+    def feed(index, now):
+        reason = handler(messages[int(index)], now)
+        if reason is not None:
+            counts[reason] = counts.get(reason, 0) + 1
+    return feed
+
+
+def _run_ticks(loop, feed, stamps, kinds, values, ticks, start):
     """
     Run the hot loop: ticks due before a message run before it is fed.
 
@@ -110,7 +159,6 @@ def _run_ticks(loop, stamps, kinds, values, ticks, start):
     order (searchsorted once), then ticks: a tick at a message's instant
     sees that message.
     """
-    feed = (loop.on_angle, loop.on_rate, loop.on_speed)
     tick = loop.tick
     angle_state = loop.inputs[ANGLE]
     nan = math.nan
@@ -130,7 +178,8 @@ def _run_ticks(loop, stamps, kinds, values, ticks, start):
     return results, angles
 
 
-def _run_clock(loop, stamps, kinds, values, rate_hz, clock_hz, start, end):
+def _run_clock(loop, feed, stamps, kinds, values, rate_hz, clock_hz, start,
+               end):
     """
     Model a use_sim_time node fed by /clock at clock_hz.
 
@@ -140,7 +189,6 @@ def _run_clock(loop, stamps, kinds, values, rate_hz, clock_hz, start, end):
     does), and the timer (period 1/rate_hz on the clock's time, missed
     periods skipped as rcl does) runs at the clock updates that reach it.
     """
-    feed = (loop.on_angle, loop.on_rate, loop.on_speed)
     tick = loop.tick
     angle_state = loop.inputs[ANGLE]
     period = int(round(1e9 / rate_hz))
@@ -173,7 +221,7 @@ def _columns(results):
     """Return {field: array} of the TickResults."""
     count = len(results)
     names = ('torque', 'moment', 'road_wheel_moment', 'lateral_force',
-             'steer_rate', 'speed', 'fade')
+             'steer_rate', 'speed', 'fade', 'effort')
     columns = {name: np.fromiter(map(attrgetter(name), results), float, count)
                for name in names}
     code = {name: i for i, name in enumerate(TICK_RATE_SOURCES)}.get
@@ -183,16 +231,36 @@ def _columns(results):
     return columns
 
 
-def _result(loop, ticks, results, angles, start, messages):
-    rejected = {}
+def _tires(ticks, results):
+    """Return {wrench topic: (stamps, side, load, moment)} of the tires."""
+    tires = {}
+    for topic, side in zip(WRENCH_OUTPUTS, ('left', 'right')):
+        reports = [(stamp, report) for stamp, report in zip(
+            ticks, map(attrgetter(side), results)) if report is not None]
+        count = len(reports)
+        tires[topic] = (
+            np.fromiter((s for s, _ in reports), np.int64, count),
+            *(np.fromiter((getattr(r, name) for _, r in reports), float,
+                          count)
+              for name in ('side_force', 'vertical_load',
+                           'steering_axis_moment')))
+    return tires
+
+
+def _result(loop, ticks, results, angles, start, messages, rejected):
+    refused = {}
     for kind, topic in zip(INPUT_KINDS, INPUTS):
         if loop.inputs[kind].rejected:
-            rejected[topic] = dict(loop.inputs[kind].rejected)
+            refused[topic] = dict(loop.inputs[kind].rejected)
+    refused.update({topic: dict(reasons)
+                    for topic, reasons in rejected.items() if reasons})
+    ticks = np.asarray(ticks, dtype=np.int64)
     return ReplayResult(
-        stamps=np.asarray(ticks, dtype=np.int64),
-        angle=np.asarray(angles, dtype=float), start=start,
-        messages=messages, rejected=rejected,
-        clock_resets=loop.clock_resets, **_columns(results))
+        stamps=ticks, angle=np.asarray(angles, dtype=float), start=start,
+        messages=messages, rejected=refused,
+        clock_resets=loop.clock_resets, tires=_tires(ticks.tolist(), results),
+        frames=(loop.config.left_wheel_frame, loop.config.right_wheel_frame),
+        **_columns(results))
 
 
 @contextlib.contextmanager

@@ -15,9 +15,12 @@
 """
 A replay's output: written as a bag or a CSV, read back, compared.
 
-An output bag holds the inputs as they were fed (under the node's names)
-and the node's two outputs; a CSV (offline replays only) one row per tick.
-Both read back as {topic: (stamps [ns], values)}.
+An output bag holds the inputs as they were fed (under the node's names,
+the JointState, Odometry and TwistStamped messages byte for byte) and the
+node's outputs: the Float64 topics (steering/feedback_torque,
+steering/feedback_effort, ...) and the tires' WrenchStamped; a CSV
+(offline replays only) one row per tick.  Both read back as {topic:
+(stamps [ns], values)}, the Float64 topics only.
 """
 
 import os
@@ -25,9 +28,10 @@ from pathlib import Path
 
 import numpy as np
 from steer_feedback.tools.bag_io import BagError, read_topics, write_bag
+from steer_feedback.tools.bag_io import WRENCH, wrench_cdr
 from steer_feedback.tools.errors import ToolError
 from steer_feedback.tools.offline import TICK_RATE_SOURCES
-from steer_feedback.tools.topic_map import INPUTS, OUTPUTS
+from steer_feedback.tools.topic_map import INPUTS, MESSAGE_INPUTS, OUTPUTS
 from steer_feedback.topics import ANGLE_TOPIC, MOMENT_TOPIC, RATE_TOPIC
 from steer_feedback.topics import SPEED_TOPIC, TORQUE_TOPIC
 
@@ -53,20 +57,52 @@ def input_series(contents, until=None):
     return series
 
 
+def input_messages(contents, until=None):
+    """Return the typed inputs as (topic, type, stamps, CDR), to until."""
+    typed = []
+    for topic in MESSAGE_INPUTS:
+        series = contents.messages.get(topic)
+        if series is None:
+            continue
+        stamps, raw = series.stamps, series.raw
+        if until is not None:
+            count = int(np.searchsorted(stamps, until, side='right'))
+            stamps, raw = stamps[:count], raw[:count]
+        typed.append((topic, series.msgtype, stamps, raw))
+    return typed
+
+
+def wrench_messages(wrenches):
+    """
+    Return the tires' wrenches as (topic, type, stamps, CDR) to write.
+
+    wrenches: {topic: (stamps [ns], frame, force y [N], force z [N],
+    torque z [N m])}, as ReplayResult.wrenches gives them.
+    """
+    return [(topic, WRENCH, stamps,
+             wrench_cdr(stamps, frame, side, load, moment))
+            for topic, (stamps, frame, side, load, moment)
+            in wrenches.items()]
+
+
 def write_output(path, contents, outputs, storage='mcap', custom=None,
-                 until=None):
+                 until=None, messages=()):
     """
     Write the inputs and outputs {topic: (stamps, values)} as a bag.
 
     until: the last input stamp [ns] to write (an interrupted live replay
-    writes only what it published).
+    writes only what it published); messages: typed outputs (topic, type,
+    stamps, CDR bytes), as wrench_messages gives them.
     """
     series = input_series(contents, until)
     for topic in OUTPUTS:
         if topic in outputs:
             stamps, values = outputs[topic]
             series.append((topic, stamps, values))
-    return write_bag(path, series, storage=storage, custom_data=custom)
+    typed = input_messages(contents, until) + [
+        m for m in messages if len(m[2])]
+    return write_bag(path, series, storage=storage, custom_data=custom,
+                     messages=typed)
 
 
 def write_csv(path, result):

@@ -34,16 +34,22 @@ from steer_feedback.tools import offline
 from steer_feedback.tools.bag_io import read_inputs, remove_output, STORAGES
 from steer_feedback.tools.errors import node_settings, run_command, ToolError
 from steer_feedback.tools.live import LiveError, LiveReplay
-from steer_feedback.tools.outputs import (agreement, read_outputs, write_csv,
+from steer_feedback.tools.outputs import (agreement, read_outputs,
+                                          wrench_messages, write_csv,
                                           write_output)
-from steer_feedback.tools.topic_map import INPUTS, OUTPUTS, parse_topic_map
+from steer_feedback.tools.topic_map import ALL_INPUTS, INPUTS, OUTPUTS
+from steer_feedback.tools.topic_map import parse_topic_map
 from steer_feedback.topics import MOMENT_TOPIC, TORQUE_TOPIC
 
 
 def _parser():
     parser = argparse.ArgumentParser(
         prog='replay', description='Replay a bag of steering/angle, '
-        'steering/rate and wheel/speed through the steer_feedback loop.')
+        'steering/rate and wheel/speed (std_msgs/Float64), '
+        'steering/joint_states and handwheel/joint_states '
+        '(sensor_msgs/JointState), vehicle/odometry (nav_msgs/Odometry) and '
+        'vehicle/twist (geometry_msgs/TwistStamped) through the '
+        'steer_feedback loop.')
     commands = parser.add_subparsers(dest='command', metavar='COMMAND')
 
     def common(sub):
@@ -55,9 +61,11 @@ def _parser():
         sub.add_argument('--topic-map', action='append', default=[],
                          metavar='NAME=RECORDED',
                          help='feed input NAME (steering/angle, '
-                         'steering/rate, wheel/speed, or angle, rate, speed) '
-                         'from RECORDED; empty RECORDED: do not use it. '
-                         'Repeatable')
+                         'steering/rate, wheel/speed, steering/joint_states, '
+                         'handwheel/joint_states, vehicle/odometry, '
+                         'vehicle/twist, or angle, rate, speed, joint, '
+                         'hand_wheel, odometry, twist) from RECORDED; empty '
+                         'RECORDED: do not use it. Repeatable')
         sub.add_argument('--storage', choices=STORAGES, default='mcap',
                          help='storage of an output bag directory '
                          '(default: mcap)')
@@ -165,6 +173,7 @@ def _offline(parser, args, ros_args):
         _prepare_output(args.output, args.force)
         write_output(args.output, contents, result.outputs(),
                      storage=args.storage,
+                     messages=wrench_messages(result.wrenches()),
                      custom={'steer_feedback.replay': 'offline',
                              'steer_feedback.rate_hz': f'{rate_hz:g}',
                              'steer_feedback.clock_hz': (
@@ -203,10 +212,11 @@ def _check_paths(source, *outputs):
 
 
 def _report_inputs(contents):
-    for topic in INPUTS:
-        series = contents.series.get(topic)
+    for topic in ALL_INPUTS:
+        series = contents.series.get(topic) or contents.messages.get(topic)
         if series is None:
-            print(f'note: {topic} is not in the bag', file=sys.stderr)
+            if topic in INPUTS:  # the message inputs are optional alike
+                print(f'note: {topic} is not in the bag', file=sys.stderr)
             continue
         if series.recorded.lstrip('/') != topic:
             print(f'note: {topic} fed from {series.recorded}',
@@ -254,7 +264,8 @@ def _live(parser, args, ros_args):
                          'steer_feedback.inputs_lost': (
                              'unknown' if lost is None else str(sum(
                                  lost.values())))},
-                 until=live.published_until())
+                 until=live.published_until(),
+                 messages=live.wrench_messages())
     print(f'replay live: published {live.published} messages'
           f'{" and /clock at %g Hz" % args.clock_hz if args.clock else ""};'
           f' received {counts[TORQUE_TOPIC]} torque and '

@@ -25,13 +25,16 @@ import math
 
 import numpy as np
 from steer_feedback.feedback import ANGLE, RATE, SPEED
-from steer_feedback.tools.topic_map import INPUTS
+from steer_feedback.tools.topic_map import ALL_INPUTS, INPUTS
 
-# Kind codes of the merged stream: index into INPUTS (and into these).
+# Kind codes of the merged stream: index into ALL_INPUTS.  The Float64
+# inputs first (index into INPUTS, and into these loop inputs), then the
+# message inputs (MESSAGE_INPUTS), whose value is the message's index in
+# its MessageSeries.
 INPUT_KINDS = (ANGLE, RATE, SPEED)
 # In a live replay's schedule, a /clock message: published after the
 # inputs of its instant.
-CLOCK_KIND = len(INPUT_KINDS)
+CLOCK_KIND = len(ALL_INPUTS)
 
 
 def periodic(start, count, hz):
@@ -58,13 +61,19 @@ def merged_inputs(contents):
     Return stamps [ns], kind codes and values of all inputs, time order.
 
     contents: the BagContents of the node's inputs.  Stable: equal stamps
-    keep angle, rate, speed order, and each topic its recorded order.
+    keep the order of ALL_INPUTS (angle, rate, speed, then the messages),
+    and each topic its recorded order.  A message input's value is the
+    index of the message in contents.messages[topic].
     """
-    parts = [(contents.series[t], kind) for kind, t in enumerate(INPUTS)
-             if t in contents.series]
-    stamps = np.concatenate([s.stamps for s, _ in parts])
+    parts = [(contents.series[t], kind, contents.series[t].values)
+             for kind, t in enumerate(INPUTS) if t in contents.series]
+    parts += [(contents.messages[t], kind,
+               np.arange(len(contents.messages[t].stamps), dtype=float))
+              for kind, t in enumerate(ALL_INPUTS)
+              if t in contents.messages]
+    stamps = np.concatenate([s.stamps for s, _, _ in parts])
     kinds = np.concatenate([np.full(len(s.stamps), k, dtype=np.int8)
-                            for s, k in parts])
-    values = np.concatenate([s.values for s, _ in parts])
+                            for s, k, _ in parts])
+    values = np.concatenate([v for _, _, v in parts])
     order = np.argsort(stamps, kind='stable')
     return stamps[order], kinds[order], values[order]

@@ -22,18 +22,30 @@ ones, two namespaced candidates are an error.  A topic map, parsed from
 --topic-map NAME=RECORDED items, overrides the match.
 """
 
+from steer_feedback.messages import MESSAGE_TYPES
 from steer_feedback.tools.errors import ToolError
-from steer_feedback.topics import ANGLE_TOPIC, LATERAL_FORCE_TOPIC
-from steer_feedback.topics import MOMENT_TOPIC, RATE_TOPIC
+from steer_feedback.topics import ANGLE_TOPIC, EFFORT_TOPIC
+from steer_feedback.topics import HAND_WHEEL_TOPIC, LATERAL_FORCE_TOPIC
+from steer_feedback.topics import LEFT_WRENCH_TOPIC, MOMENT_TOPIC
+from steer_feedback.topics import ODOMETRY_TOPIC, RATE_TOPIC
+from steer_feedback.topics import RIGHT_WRENCH_TOPIC
 from steer_feedback.topics import ROAD_WHEEL_MOMENT_TOPIC, SPEED_TOPIC
-from steer_feedback.topics import TORQUE_TOPIC
+from steer_feedback.topics import STEERING_JOINT_TOPIC, TORQUE_TOPIC
+from steer_feedback.topics import TWIST_TOPIC
 
+# The std_msgs/Float64 inputs and outputs.
 INPUTS = (ANGLE_TOPIC, RATE_TOPIC, SPEED_TOPIC)
 OUTPUTS = (TORQUE_TOPIC, MOMENT_TOPIC, ROAD_WHEEL_MOMENT_TOPIC,
-           LATERAL_FORCE_TOPIC)
+           LATERAL_FORCE_TOPIC, EFFORT_TOPIC)
+# The inputs of other message types: {topic: type}, and the wrenches out.
+MESSAGE_INPUTS = dict(MESSAGE_TYPES)
+WRENCH_OUTPUTS = (LEFT_WRENCH_TOPIC, RIGHT_WRENCH_TOPIC)
+ALL_INPUTS = INPUTS + tuple(MESSAGE_INPUTS)
 SHORT_NAMES = {'angle': ANGLE_TOPIC, 'rate': RATE_TOPIC,
                'speed': SPEED_TOPIC, 'torque': TORQUE_TOPIC,
-               'moment': MOMENT_TOPIC}
+               'moment': MOMENT_TOPIC, 'effort': EFFORT_TOPIC,
+               'joint': STEERING_JOINT_TOPIC, 'hand_wheel': HAND_WHEEL_TOPIC,
+               'odometry': ODOMETRY_TOPIC, 'twist': TWIST_TOPIC}
 
 
 def canonical(name):
@@ -41,16 +53,18 @@ def canonical(name):
     name = name.strip().lstrip('/')
     if name in SHORT_NAMES:
         return SHORT_NAMES[name]
-    return name if name in INPUTS + OUTPUTS else None
+    return name if name in ALL_INPUTS + OUTPUTS else None
 
 
 def parse_topic_map(items):
     """
     Return {node topic: recorded topic or None} from NAME=RECORDED items.
 
-    NAME is a node topic (steering/rate, /wheel/speed) or its short name
-    (angle, rate, speed, torque, moment); an empty RECORDED, or 'none',
-    leaves that topic unfed.  A malformed item is a ToolError.
+    NAME is a node topic (steering/rate, /wheel/speed,
+    steering/joint_states) or its short name (angle, rate, speed, joint,
+    hand_wheel, odometry, twist, torque, moment, effort); an empty
+    RECORDED, or 'none', leaves that topic unfed.  A malformed item is a
+    ToolError.
     """
     mapping = {}
     for item in items or ():
@@ -62,7 +76,7 @@ def parse_topic_map(items):
         if topic is None:
             raise ToolError(
                 f'--topic-map {item!r}: {name!r} is not one of '
-                f'{", ".join(INPUTS + OUTPUTS)} (or '
+                f'{", ".join(ALL_INPUTS + OUTPUTS)} (or '
                 f'{", ".join(SHORT_NAMES)})')
         if topic in mapping:
             raise ToolError(f'--topic-map: {topic} given twice')

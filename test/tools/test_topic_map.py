@@ -18,38 +18,41 @@ import time
 
 import pytest
 import rclpy
-from steer_feedback.tools.bag_io import FLOAT64
+from steer_feedback.tools.bag_io import FLOAT64, WRENCH
 from steer_feedback.tools.errors import ToolError
-from steer_feedback.tools.topic_map import INPUTS, match_topics, OUTPUTS
-from steer_feedback.tools.topic_map import parse_topic_map
+from steer_feedback.tools.topic_map import INPUTS, match_topics
+from steer_feedback.tools.topic_map import MESSAGE_INPUTS, OUTPUTS
+from steer_feedback.tools.topic_map import parse_topic_map, WRENCH_OUTPUTS
 from steer_feedback.topics import ANGLE_TOPIC, RATE_TOPIC, SPEED_TOPIC
 from support.dds import start_node, stop_node
 
 
-def float64_names(pairs):
-    return {name for name, types in pairs if types == [FLOAT64]}
+def typed_names(pairs):
+    return {name: types for name, types in pairs
+            if not name.startswith(('/parameter_events', '/rosout',
+                                    '/clock', '/diagnostics'))}
 
 
-def node_float64_topics(timeout=20.0):
-    """Return the Float64 topics a running node subscribes and publishes."""
+def node_topics(timeout=20.0):
+    """Return {topic: [types]} a running node subscribes and publishes."""
     context = rclpy.Context()
     rclpy.init(context=context)
     peer = rclpy.create_node('topic_lister', context=context)
     process = start_node()
-    subscribed = published = set()
+    subscribed = published = {}
     try:
         # Discovery brings the node's endpoints one by one: wait until as
         # many as the tools know have come (or the time is up).
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline and (
-                len(subscribed) < len(INPUTS)
-                or len(published) < len(OUTPUTS)):
+                len(subscribed) < len(INPUTS) + len(MESSAGE_INPUTS)
+                or len(published) < len(OUTPUTS) + len(WRENCH_OUTPUTS)):
             time.sleep(0.1)
             try:
-                subscribed = float64_names(
+                subscribed = typed_names(
                     peer.get_subscriber_names_and_types_by_node(
                         'steer_feedback', '/'))
-                published = float64_names(
+                published = typed_names(
                     peer.get_publisher_names_and_types_by_node(
                         'steer_feedback', '/'))
             except rclpy.node.NodeNameNonExistentError:
@@ -62,9 +65,13 @@ def node_float64_topics(timeout=20.0):
 
 
 def test_the_tools_topics_are_what_the_running_node_uses():
-    subscribed, published = node_float64_topics()
-    assert subscribed == {'/' + topic for topic in INPUTS}
-    assert published == {'/' + topic for topic in OUTPUTS}
+    subscribed, published = node_topics()
+    assert subscribed == {**{'/' + topic: [FLOAT64] for topic in INPUTS},
+                          **{'/' + topic: [kind] for topic, kind
+                             in MESSAGE_INPUTS.items()}}
+    assert published == {**{'/' + topic: [FLOAT64] for topic in OUTPUTS},
+                         **{'/' + topic: [WRENCH]
+                            for topic in WRENCH_OUTPUTS}}
 
 
 def test_a_slash_less_recorded_name_matches():
