@@ -35,6 +35,15 @@ BENCH_DIR = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(BENCH_DIR)
 BENCH_DOMAINS = range(215, 233)
 
+# The model configurations that bench/model_cost.py and bench/replay_speed.py
+# time side by side: name -> FeedbackConfig keyword arguments.  The replay
+# CLI gets the same settings as a --params-file override (params_override).
+# A new configuration is one more line here.
+MODEL_CONFIGURATIONS = {
+    'paper': {'aligning': False},  # the paper's contact-patch moment alone
+    'at-speed': {},  # FeedbackConfig(): the default, the tire at speed on
+}
+
 
 def setup():
     """Set loopback discovery, the bench's ROS domain, the repository on the path."""
@@ -166,6 +175,47 @@ def write_json(path, data):
 def read_json(path):
     with open(path, encoding='utf-8') as stream:
         return json.load(stream)
+
+
+def feedback_config(name):
+    """Return the FeedbackConfig of one of MODEL_CONFIGURATIONS."""
+    from steer_feedback.feedback import FeedbackConfig
+    return FeedbackConfig(**MODEL_CONFIGURATIONS[name])
+
+
+def params_override(name):
+    """
+    Return {ROS parameter: value} that gives configuration `name`.
+
+    Through the node's parameter table: each FeedbackConfig keyword of the
+    configuration becomes the parameter that sets that field.
+    """
+    from steer_feedback.parameters import PARAMETERS
+    names = {spec.field: parameter for parameter, spec in PARAMETERS.items()
+             if spec.target == 'config'}
+    changes = MODEL_CONFIGURATIONS[name]
+    missing = sorted(set(changes) - set(names))
+    if missing:
+        raise ValueError(f'configuration {name!r}: no parameter sets {missing}')
+    return {names[key]: value for key, value in changes.items()}
+
+
+def write_params_file(path, name):
+    """Write configuration `name` as a ROS 2 params file; None if no override."""
+    import yaml
+    values = params_override(name)
+    if not values:
+        return None
+    tree = {}
+    for parameter, value in values.items():
+        *groups, leaf = parameter.split('.')
+        branch = tree
+        for group in groups:
+            branch = branch.setdefault(group, {})
+        branch[leaf] = value
+    with open(path, 'w', encoding='utf-8') as stream:
+        yaml.safe_dump({'/**': {'ros__parameters': tree}}, stream)
+    return path
 
 
 def child_command(script, *args):

@@ -19,13 +19,16 @@ No ROS.  timeit over many calls, repeated: each repeat gives one figure,
 and the table shows min/median/max over the repeats.  "Hot" is a tight
 loop (code and data in cache); "after a sleep" times single ticks that
 follow a 0.9 ms sleep, as the node's ticks follow the executor's wait.
+The tick is timed for each configuration of benchlib.MODEL_CONFIGURATIONS
+(a dict of FeedbackConfig keyword arguments), alternating within each
+repeat so that they are compared side by side in time.
 """
 
 import math
 import time
 import timeit
 
-from benchlib import percentile, spread
+from benchlib import feedback_config, MODEL_CONFIGURATIONS, percentile, spread
 from steer_feedback.feedback import FeedbackConfig, FeedbackLoop
 from steer_feedback.model import advance_moment, euler_step, SteeringMomentModel
 
@@ -61,9 +64,16 @@ def substep_costs(number=100000, repeats=7):
     return found
 
 
-def _fed_loop():
+# The tick's scenario (issue 10's profile): a 2 deg, 0.5 Hz sine of the
+# road-wheel angle at 20 m/s, each millisecond on_angle, on_speed, tick.
+AMPLITUDE = math.radians(2.0)  # rad
+FREQUENCY = 0.5  # Hz
+SPEED = 20.0  # m/s
+
+
+def _fed_loop(config):
     """Return a FeedbackLoop run through 1 s of 1 kHz inputs, faded in."""
-    loop = FeedbackLoop()
+    loop = FeedbackLoop(config=config)
     loop.tick(0.0)
     for k in range(1, 1001):
         _feed(loop, k)
@@ -73,13 +83,13 @@ def _fed_loop():
 
 def _feed(loop, k):
     t = k * PERIOD
-    loop.on_rate(math.radians(5.0) * math.sin(math.pi * t), t)
-    loop.on_speed(10.0 / 3.6, t)
+    loop.on_angle(AMPLITUDE * math.sin(2.0 * math.pi * FREQUENCY * t), t)
+    loop.on_speed(SPEED, t)
 
 
-def tick_costs(number=20000, repeats=7):
+def tick_costs(config, number=20000, repeats=7):
     """FeedbackLoop.tick at 1 kHz, default step (one sub-step a tick)."""
-    loop, k0 = _fed_loop()
+    loop, k0 = _fed_loop(config)
     counter = [k0]
 
     def inputs_and_tick():
@@ -106,14 +116,15 @@ def tick_costs(number=20000, repeats=7):
             loop.tick(k * PERIOD)
             spent += time.perf_counter() - start
         tick_only.append(spent / number * 1e9)
-    substeps = loop.last.substeps
+    last = loop.last
     return {'tick': spread(tick_only), 'tick_with_two_inputs': spread(with_inputs),
-            'two_inputs': spread(inputs), 'substeps_per_tick': substeps}
+            'two_inputs': spread(inputs), 'substeps_per_tick': last.substeps,
+            'slip_source': last.slip_source}
 
 
-def tick_after_sleep(ticks=600, repeats=5, sleep=0.0009):
+def tick_after_sleep(config, ticks=600, repeats=5, sleep=0.0009):
     """Median single-tick time after a sleep: caches gone cold, as live."""
-    loop, k = _fed_loop()
+    loop, k = _fed_loop(config)
     medians = []
     for _ in range(repeats):
         spent = []
@@ -128,20 +139,46 @@ def tick_after_sleep(ticks=600, repeats=5, sleep=0.0009):
     return spread(medians)
 
 
+def _shares(figure):
+    return spread([t * 1e-9 / PERIOD for t in figure['runs']])
+
+
+def configuration_costs(repeats=7):
+    """
+    Return {configuration: tick figures} for benchlib.MODEL_CONFIGURATIONS.
+
+    Configurations alternate within each repeat, so that they are
+    compared side by side in time.
+    """
+    names = list(MODEL_CONFIGURATIONS)
+    runs = {name: [] for name in names}
+    for _ in range(repeats):
+        for name in names:
+            runs[name].append(tick_costs(feedback_config(name), repeats=1))
+    found = {}
+    for name in names:
+        merged = {key: spread([r[key]['runs'][0] for r in runs[name]])
+                  for key in ('tick', 'tick_with_two_inputs', 'two_inputs')}
+        merged['substeps_per_tick'] = runs[name][-1]['substeps_per_tick']
+        merged['slip_source'] = runs[name][-1]['slip_source']
+        merged['after_sleep'] = tick_after_sleep(feedback_config(name))
+        merged['kwargs'] = dict(MODEL_CONFIGURATIONS[name])
+        for key in ('tick', 'tick_with_two_inputs', 'after_sleep'):
+            merged[f'{key}_share_of_period'] = _shares(merged[key])
+        found[name] = merged
+    return found
+
+
 def run(log=print):
-    results = {'substep_ns': substep_costs(), 'tick_ns': tick_costs(),
-               'tick_after_sleep_ns': tick_after_sleep(), 'period_s': PERIOD,
-               'integration_step_s': STEP}
-    tick = results['tick_ns']['tick']['median']
-    results['tick_share_of_period'] = spread(
-        [t * 1e-9 / PERIOD for t in results['tick_ns']['tick']['runs']])
-    results['tick_with_inputs_share_of_period'] = spread(
-        [t * 1e-9 / PERIOD for t in results['tick_ns']['tick_with_two_inputs']['runs']])
-    results['tick_after_sleep_share_of_period'] = spread(
-        [t * 1e-9 / PERIOD for t in results['tick_after_sleep_ns']['runs']])
+    results = {'substep_ns': substep_costs(), 'configurations': configuration_costs(),
+               'period_s': PERIOD, 'integration_step_s': STEP,
+               'scenario': f'{math.degrees(AMPLITUDE):g} deg, {FREQUENCY:g} Hz sine of the '
+                           f'road-wheel angle at {SPEED:g} m/s; on_angle, on_speed, tick '
+                           'each ms'}
     log(f'  model: sub-step {results["substep_ns"]["exact: loading (Riccati)"]["median"]:.0f}'
-        f' ns (loading), tick {tick:.0f} ns hot, '
-        f'{results["tick_after_sleep_ns"]["median"]:.0f} ns after a sleep')
+        ' ns (loading); tick hot ' + ', '.join(
+            f'{name} {figures["tick"]["median"]:.0f} ns'
+            for name, figures in results['configurations'].items()))
     return results
 
 

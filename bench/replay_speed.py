@@ -24,9 +24,13 @@ offline   the offline replay through the tools' functions: the bag read
 cli       `python -m steer_feedback.replay offline IN -o OUT`, wall time
           of the whole process, interpreter start included.
 
-offline and cli run twice per repeat: with bag_fastpath (the default for
-MCAP with the rosbags release it knows) and on rosbags' public Reader and
-Writer alone (STEER_FEEDBACK_BAG_FASTPATH=0).
+Each for every configuration of benchlib.MODEL_CONFIGURATIONS (FeedbackConfig
+keyword arguments; the CLI gets them as a --params-file override), and
+offline and cli on two bag paths: with bag_fastpath (the default for MCAP
+with the rosbags release it knows) and on rosbags' public Reader and Writer
+alone (STEER_FEEDBACK_BAG_FASTPATH=0).  Within a repeat every configuration
+and path runs once, one after the other, so that they are compared side by
+side in time.
 """
 
 import contextlib
@@ -37,7 +41,7 @@ import tempfile
 import time
 
 import benchlib
-from benchlib import spread
+from benchlib import feedback_config, MODEL_CONFIGURATIONS, spread
 from steer_feedback.feedback import FeedbackLoop
 from steer_feedback.tools import scenario as scenarios
 from steer_feedback.tools.bag_fastpath import SWITCH
@@ -60,10 +64,10 @@ def inputs():
     return case, case.sample(RATE_HZ)
 
 
-def loop_seconds(samples):
+def loop_seconds(samples, config=None):
     """Wall time of FeedbackLoop over the samples, fed and ticked at 1 kHz."""
     t, angle, rate, speed = (x.tolist() for x in samples)
-    loop = FeedbackLoop()
+    loop = FeedbackLoop(config=config)
     on_angle, on_rate, on_speed, tick = loop.on_angle, loop.on_rate, loop.on_speed, loop.tick
     start = time.perf_counter()
     for now, a, r, v in zip(t, angle, rate, speed):
@@ -88,9 +92,10 @@ def bag_path_switch(path):
             os.environ[SWITCH] = before
 
 
-def offline_seconds(bag_path, out_path, path='fastpath'):
+def offline_seconds(bag_path, out_path, path='fastpath', config=None):
     """(read, loop, write) wall seconds of the offline replay's functions."""
-    tire, config, rate_hz = node_settings()
+    tire, default, rate_hz = node_settings()
+    config = default if config is None else config
     with bag_path_switch(path):
         start = time.perf_counter()
         contents = read_inputs(bag_path, None, config.rate_source)
@@ -106,45 +111,65 @@ def offline_seconds(bag_path, out_path, path='fastpath'):
     return read, loop, write, len(result.stamps), result.messages
 
 
-def cli_seconds(bag_path, out_path, path='fastpath'):
-    """Wall seconds of the `replay offline` process."""
+def cli_seconds(bag_path, out_path, path='fastpath', params_file=None):
+    """Wall seconds of the `replay offline` process (with a params file)."""
+    override = ['--params-file', params_file] if params_file else []
     start = time.perf_counter()
     subprocess.run([sys.executable, '-m', 'steer_feedback.replay', 'offline', bag_path,
-                    '-o', out_path], check=True, cwd=benchlib.REPO, capture_output=True,
-                   env=dict(os.environ, **{SWITCH: PATHS[path]}))
+                    '-o', out_path, *override], check=True, cwd=benchlib.REPO,
+                   capture_output=True, env=dict(os.environ, **{SWITCH: PATHS[path]}))
     return time.perf_counter() - start
+
+
+PARTS = ('read', 'loop', 'write', 'total', 'cli')
 
 
 def run(repeats=3, log=print):
     case, samples = inputs()
-    results = {'duration_s': DURATION, 'input_rate_hz': RATE_HZ,
-               'loop_x_realtime': spread([DURATION / loop_seconds(samples)
-                                          for _ in range(repeats)])}
-    log(f'  replay: FeedbackLoop {results["loop_x_realtime"]["median"]:.0f}x real time')
-    parts = {(path, name): [] for path in PATHS
-             for name in ('read', 'loop', 'write', 'total', 'cli')}
+    names = list(MODEL_CONFIGURATIONS)
+    configs = {name: feedback_config(name) for name in names}
+    alone = {name: [] for name in names}
+    for _ in range(repeats):
+        for name in names:
+            alone[name].append(DURATION / loop_seconds(samples, configs[name]))
+    parts = {(name, path, part): [] for name in names for path in PATHS for part in PARTS}
+    counts = {}
     with tempfile.TemporaryDirectory(prefix='bench-replay-') as workdir:
         bag_path = os.path.join(workdir, 'in-60s')
         scenarios.write_scenario(case, bag_path, rate_hz=RATE_HZ)
+        params = {name: benchlib.write_params_file(
+            os.path.join(workdir, f'{name}.yaml'), name) for name in names}
         for repeat in range(repeats):
-            for path in PATHS:  # side by side in time
-                out = os.path.join(workdir, f'{path}-{repeat}')
-                read, loop, write, ticks, messages = offline_seconds(bag_path, out, path)
-                cli = cli_seconds(bag_path, out + '-cli', path)
-                for name, seconds in (('read', read), ('loop', loop), ('write', write),
-                                      ('total', read + loop + write), ('cli', cli)):
-                    parts[path, name].append(DURATION / seconds)
-    for (path, name), values in parts.items():
-        prefix = 'offline' if path == 'fastpath' else 'public'
-        results[f'{prefix}_{name}_x_realtime'] = spread(values)
-    results['offline_ticks'], results['offline_messages'] = ticks, messages
-    for prefix in ('offline', 'public'):
-        log(f'  replay ({prefix}): total '
-            f'{results[prefix + "_total_x_realtime"]["median"]:.0f}x, its loop '
-            f'{results[prefix + "_loop_x_realtime"]["median"]:.0f}x, read '
-            f'{results[prefix + "_read_x_realtime"]["median"]:.0f}x, write '
-            f'{results[prefix + "_write_x_realtime"]["median"]:.0f}x, cli '
-            f'{results[prefix + "_cli_x_realtime"]["median"]:.0f}x real time')
+            for name in names:
+                for path in PATHS:  # side by side in time
+                    out = os.path.join(workdir, f'{name}-{path}-{repeat}')
+                    read, loop, write, ticks, messages = offline_seconds(
+                        bag_path, out, path, configs[name])
+                    cli = cli_seconds(bag_path, out + '-cli', path, params[name])
+                    for part, seconds in (('read', read), ('loop', loop), ('write', write),
+                                          ('total', read + loop + write), ('cli', cli)):
+                        parts[name, path, part].append(DURATION / seconds)
+                    counts[name] = ticks, messages
+    results = {'duration_s': DURATION, 'input_rate_hz': RATE_HZ,
+               'scenario': case.name, 'configurations': {}}
+    for name in names:
+        entry = {'kwargs': dict(MODEL_CONFIGURATIONS[name]),
+                 'params_override': benchlib.params_override(name),
+                 'loop_x_realtime': spread(alone[name]),
+                 'offline_ticks': counts[name][0], 'offline_messages': counts[name][1]}
+        for path in PATHS:
+            prefix = 'offline' if path == 'fastpath' else 'public'
+            for part in PARTS:
+                entry[f'{prefix}_{part}_x_realtime'] = spread(parts[name, path, part])
+        results['configurations'][name] = entry
+        log(f'  replay {name}: FeedbackLoop {entry["loop_x_realtime"]["median"]:.0f}x; '
+            f'bag to bag {entry["offline_total_x_realtime"]["median"]:.0f}x (its loop '
+            f'{entry["offline_loop_x_realtime"]["median"]:.0f}x, read '
+            f'{entry["offline_read_x_realtime"]["median"]:.0f}x, write '
+            f'{entry["offline_write_x_realtime"]["median"]:.0f}x), cli '
+            f'{entry["offline_cli_x_realtime"]["median"]:.0f}x; public path: bag to bag '
+            f'{entry["public_total_x_realtime"]["median"]:.0f}x, cli '
+            f'{entry["public_cli_x_realtime"]["median"]:.0f}x real time')
     return results
 
 

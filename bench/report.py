@@ -28,7 +28,8 @@ import benchlib
 TICK_SHARE = 0.05  # a tick's work under 5 % of its period
 P99_SLACK_MS = 0.5  # p99 tick interval within 0.5 ms of the period
 REPLAY_X = 1000.0  # offline replay at least 1000x real time (issue 5)
-REPLAY_KEEP_X = 100.0  # and never below 100x, on rosbags' public API (issue 8)
+REPLAY_KEEP_X = 100.0  # at least 100x: the at-speed model on (issue 10), and on
+# rosbags' public API (issue 8)
 ERROR_SHARE = 0.005  # error under 0.5 % of M_f,lim
 
 
@@ -69,24 +70,37 @@ def _yes(flag):
     return 'met' if flag else '**not met**'
 
 
+def _us(figure):
+    """Show a spread in ns in us."""
+    return mmm(figure, 1e-3)
+
+
+def _kwargs(entry):
+    text = ', '.join(f'{k}={v!r}' for k, v in entry['kwargs'].items())
+    return f'FeedbackConfig({text})'
+
+
 def model_section(model):
     names = sorted(model['substep_ns'], key=lambda name: name.startswith('euler'))
     rows = [[f'sub-step, {name}', mmm(model['substep_ns'][name])] for name in names]
-    tick = model['tick_ns']
-    rows += [
-        ['FeedbackLoop.tick, 1 kHz, 1 sub-step (hot)', mmm(tick['tick'])],
-        ['on_rate + on_speed (the two inputs of a tick)', mmm(tick['two_inputs'])],
-        ['tick + its two inputs (hot)', mmm(tick['tick_with_two_inputs'])],
-        ['FeedbackLoop.tick after a 0.9 ms sleep (cold, as live)',
-         mmm(model['tick_after_sleep_ns'])],
-    ]
-    shares = [
-        ['FeedbackLoop.tick (hot)', pct(model['tick_share_of_period'])],
-        ['tick + its two inputs (hot)', pct(model['tick_with_inputs_share_of_period'])],
-        ['FeedbackLoop.tick after a sleep', pct(model['tick_after_sleep_share_of_period'])],
-    ]
-    return ('### Model cost\n\n' + _table(['work', 'ns per call'], rows) + '\n\n'
-            + _table(['work', 'share of the 1 ms period [%]'], shares))
+    text = '### Model cost\n\n' + _table(['work', 'ns per call'], rows)
+    configurations = model.get('configurations')
+    if not configurations:
+        return text
+    rows = []
+    for name, c in configurations.items():
+        share = c['tick_share_of_period']
+        rows.append([f'`{name}`', _kwargs(c), c['substeps_per_tick'], c['slip_source'],
+                     _us(c['tick']), pct(share), _yes(share['max'] < TICK_SHARE),
+                     _us(c['two_inputs']), pct(c['tick_with_two_inputs_share_of_period']),
+                     _us(c['after_sleep']), pct(c['after_sleep_share_of_period'])])
+    return (text + f'\n\nFeedbackLoop.tick at 1 kHz, per configuration: {model["scenario"]}.'
+            '  Target: the hot tick under 5 % of the 1 ms period (judged on the worst '
+            'repeat).\n\n' + _table(
+                ['configuration', 'settings', 'sub-steps', 'slip source', 'tick, hot [us]',
+                 'share of 1 ms [%]', '< 5 %', 'on_angle + on_speed [us]',
+                 'tick + inputs, share [%]', 'tick after a 0.9 ms sleep [us]',
+                 'after a sleep, share [%]'], rows))
 
 
 def loop_section(loop):
@@ -139,20 +153,47 @@ def latency_section(latency):
         f'the {latency["prober_executor"]} executor.')
 
 
+def _per_tick_us(x, duration, ticks):
+    """Median microseconds per tick of a multiple of real time."""
+    if not x or not x.get('median'):
+        return 'n/a'
+    return _fmt(duration / x['median'] / ticks * 1e6)
+
+
 def replay_section(replay):
-    rows = [['FeedbackLoop fed and ticked at 1 kHz (no bag)', mmm(replay['loop_x_realtime']),
-             '']]
-    for key, text in (('read', 'offline: bag read (MCAP)'),
-                      ('loop', 'offline: loop (offline.replay)'),
-                      ('write', 'offline: output bag write'),
-                      ('total', 'offline: read + loop + write'),
-                      ('cli', 'offline CLI, whole process')):
-        rows.append([text, mmm(replay[f'offline_{key}_x_realtime']),
-                     mmm(replay.get(f'public_{key}_x_realtime'))])
-    return ('### Replay throughput\n\n60 s of inputs at 1 kHz (angle, rate, speed: '
-            '180k messages in, 60k ticks, 300k messages out); with bag_fastpath, and on '
-            "rosbags' public Reader and Writer alone (STEER_FEEDBACK_BAG_FASTPATH=0).\n\n"
-            + _table(['what', 'multiple of real time', 'public path only'], rows))
+    configurations = replay.get('configurations')
+    if not configurations:
+        return '### Replay throughput\n\n(no per-configuration figures in this run)'
+    duration = replay['duration_s']
+    rows = []
+    for name, c in configurations.items():
+        total, cli = c['offline_total_x_realtime'], c['offline_cli_x_realtime']
+        ticks = c['offline_ticks']
+        io = {'median': duration / (duration / c['offline_read_x_realtime']['median']
+                                    + duration / c['offline_write_x_realtime']['median'])}
+        rows.append([
+            f'`{name}`', mmm(c['loop_x_realtime']), mmm(total),
+            _yes(total['min'] >= REPLAY_KEEP_X), mmm(cli), _yes(cli['min'] >= REPLAY_KEEP_X),
+            mmm(c['offline_read_x_realtime']), mmm(c['offline_loop_x_realtime']),
+            mmm(c['offline_write_x_realtime']),
+            _per_tick_us(c['offline_loop_x_realtime'], duration, ticks),
+            _per_tick_us(io, duration, ticks),
+            mmm(c['public_total_x_realtime']), mmm(c['public_cli_x_realtime'])])
+    any_entry = next(iter(configurations.values()))
+    return ('### Replay throughput\n\n'
+            f'{duration:g} s of inputs at {replay["input_rate_hz"]:g} Hz '
+            f'({replay.get("scenario", "Fig 7 sinusoid at 10 km/h")}: angle, rate, speed; '
+            f'{any_entry["offline_ticks"]} ticks), as multiples of real time, per '
+            'configuration; bag to bag through bag_io.read_inputs, offline.replay and '
+            'outputs.write_output; the CLI `replay offline` as a whole process (the '
+            'configuration as a --params-file override).  Target: >= 100x (judged on '
+            'the worst repeat).  The per-tick columns are the medians turned into '
+            "microseconds per tick.  The last two columns: on rosbags' public Reader and "
+            'Writer alone (STEER_FEEDBACK_BAG_FASTPATH=0).\n\n'
+            + _table(['configuration', 'FeedbackLoop alone', 'bag to bag', '>= 100x',
+                      'CLI, whole process', '>= 100x', 'read', 'loop', 'write',
+                      'loop per tick [us]', 'read + write per tick [us]',
+                      'public: bag to bag', 'public: CLI'], rows))
 
 
 def accuracy_section(accuracy):
@@ -183,13 +224,13 @@ def verdicts(results):
     out = []
     model = results.get('model')
     loop = results.get('loop')
-    if model:
-        share = model['tick_share_of_period']
-        out.append(('tick work < 5 % of the period: FeedbackLoop.tick, hot',
+    for name, c in ((model or {}).get('configurations') or {}).items():
+        share = c['tick_share_of_period']
+        out.append((f'tick work < 5 % of the period: FeedbackLoop.tick, hot ({name})',
                     pct(share) + ' %', share['max'] < TICK_SHARE))
-        share = model['tick_after_sleep_share_of_period']
-        out.append(('tick work < 5 %: FeedbackLoop.tick after a sleep', pct(share) + ' %',
-                    share['max'] < TICK_SHARE))
+        share = c['after_sleep_share_of_period']
+        out.append((f'tick work < 5 %: FeedbackLoop.tick after a sleep ({name})',
+                    pct(share) + ' %', share['max'] < TICK_SHARE))
     if loop:
         for c in loop['configurations']:
             if c['target_hz'] != 1000.0:
@@ -210,20 +251,17 @@ def verdicts(results):
         out.append((f'latency ratio <= 1 + T/relay, medians ({c["executor"]})',
                     f'{mmm(c["ratio_median"])} vs {mmm(c["bound_median"])}',
                     c['met_median']))
-    replay = results.get('replay')
-    if replay:
-        x = replay['loop_x_realtime']
-        out.append(('replay >= 1000x: FeedbackLoop alone', mmm(x) + 'x',
-                    x['min'] >= REPLAY_X))
-        x = replay['offline_total_x_realtime']
-        out.append(('replay >= 1000x: replay offline, bag to bag', mmm(x) + 'x',
-                    x['min'] >= REPLAY_X))
-        for prefix, text in (('offline', 'with the fast path'), ('public', 'public path only')):
+    replay = results.get('replay') or {}
+    for name, c in (replay.get('configurations') or {}).items():
+        for prefix, text in (('offline', ''), ('public', ', public path only')):
             for key, what in (('total', 'bag to bag'), ('cli', 'whole process')):
-                x = replay.get(f'{prefix}_{key}_x_realtime')
-                if x:
-                    out.append((f'replay >= 100x: replay offline, {what}, {text}',
+                x = c.get(f'{prefix}_{key}_x_realtime')
+                if x and x.get('median') is not None:
+                    out.append((f'replay >= 100x: replay offline, {what}{text} ({name})',
                                 mmm(x) + 'x', x['min'] >= REPLAY_KEEP_X))
+        x = c['offline_total_x_realtime']
+        out.append((f'replay >= 1000x (issue 5): bag to bag ({name})', mmm(x) + 'x',
+                    x['min'] >= REPLAY_X))
     accuracy = results.get('accuracy')
     if accuracy:
         for key, text in (('exact_1ms', 'exact flow, 1 ms'), ('exact_10ms', 'exact flow, 10 ms'),
