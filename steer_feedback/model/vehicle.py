@@ -80,6 +80,7 @@ gradient; the step against Radau (rtol 1e-9) at 0-300 km/h and reversing,
 at 1 and 10 ms; standstill, bounds and bad input.
 """
 
+from bisect import bisect_left
 from dataclasses import dataclass
 import math
 from typing import NamedTuple
@@ -237,38 +238,45 @@ _IDENTITY = np.eye(4)
 _MAX_SQUARINGS = 64  # 2^64: more than any finite step's norm needs
 
 
-def _taylor_terms(norm):
-    """Return the n with norm^n / (n + 1)! <= 2^-60: phi1's series tail."""
-    count, bound = 1, 0.5 * norm
-    while bound > 2.0 ** -60:
-        count += 1
-        bound *= norm / (count + 1)
-    return count
+# phi1's series: n terms leave a tail below norm^n / (n + 1)! <= 2^-60 of
+# |h f| (the norm of h J at most 1/2 of n + 2).  _TERM_NORMS[n - 1] is the
+# largest norm for which n terms do, up to the norm of 0.5 that the series
+# is used to (a 1 ms step at any speed to 300 km/h): there, summed in
+# Python, it is three times cheaper than numpy's Pade for 16 numbers.
+_TAYLOR_LIMIT = 0.5
+_TAIL = 2.0 ** -60
 
 
-# Up to a norm of h J of 0.5 (a 1 ms step at any speed to 300 km/h) the
-# series of phi1, summed in Python, is three times cheaper than numpy's
-# Pade for 16 numbers; (norm bound, terms) with a tail below rounding.
-_TAYLOR = tuple((norm, _taylor_terms(norm))
-                for norm in (0.01, 0.03, 0.1, 0.2, 0.3, 0.5))
+def _term_norms(limit):
+    """Return (norm_1, norm_2, ...): norm_n^n / (n + 1)! = 2^-60, to limit."""
+    norms = []
+    while not norms or norms[-1] < limit:
+        n = len(norms) + 1
+        norms.append((_TAIL * math.factorial(n + 1)) ** (1.0 / n))
+    return tuple(norms)
+
+
+_TERM_NORMS = _term_norms(_TAYLOR_LIMIT)
+# 1/k for the terms k = 2, 3, ...: term k is (h J / k) times term k - 1
+_INVERSES = tuple(1.0 / k for k in range(2, len(_TERM_NORMS) + 2))
 
 
 def _phi_taylor(jacobian, rate, h, norm):
     """Return h phi1(h J) f = sum_k (h J)^k h f / (k + 1)!, norm <= 0.5."""
     (j00, j01, j02, j03), (j10, j11, j12, j13), (j20, j21, j22, j23), (
         j30, j31, j32, j33) = jacobian
-    for bound, count in _TAYLOR:
-        if norm <= bound:
-            break
+    j00, j01, j02, j03 = h * j00, h * j01, h * j02, h * j03
+    j10, j11, j12, j13 = h * j10, h * j11, h * j12, h * j13
+    j20, j21, j22, j23 = h * j20, h * j21, h * j22, h * j23
+    j30, j31, j32, j33 = h * j30, h * j31, h * j32, h * j33
     v0, v1, v2, v3 = h * rate[0], h * rate[1], h * rate[2], h * rate[3]
     w0, w1, w2, w3 = v0, v1, v2, v3
-    for k in range(2, count + 1):
-        c = h / k  # term k: (h J)^(k-1) h f / k!
+    for inverse in _INVERSES[:bisect_left(_TERM_NORMS, norm)]:
         v0, v1, v2, v3 = (
-            c * (j00 * v0 + j01 * v1 + j02 * v2 + j03 * v3),
-            c * (j10 * v0 + j11 * v1 + j12 * v2 + j13 * v3),
-            c * (j20 * v0 + j21 * v1 + j22 * v2 + j23 * v3),
-            c * (j30 * v0 + j31 * v1 + j32 * v2 + j33 * v3))
+            inverse * (j00 * v0 + j01 * v1 + j02 * v2 + j03 * v3),
+            inverse * (j10 * v0 + j11 * v1 + j12 * v2 + j13 * v3),
+            inverse * (j20 * v0 + j21 * v1 + j22 * v2 + j23 * v3),
+            inverse * (j30 * v0 + j31 * v1 + j32 * v2 + j33 * v3))
         w0 += v0
         w1 += v1
         w2 += v2
@@ -296,7 +304,7 @@ def phi_step(jacobian, rate, h):
                    abs(j03) + abs(j13) + abs(j23) + abs(j33))
     if not math.isfinite(norm):
         raise ValueError(f'step matrix out of range (norm {norm!r})')
-    if norm <= _TAYLOR[-1][0]:
+    if norm <= _TAYLOR_LIMIT:
         return _phi_taylor(jacobian, rate, h, norm)
     return _phi_pade(jacobian, rate, h, norm)
 
@@ -385,6 +393,8 @@ class VehicleModel:
                                p.low_speed_damping_ratio, 'rear')
         # everything checked: commit
         self._parameters = p
+        self._mirrored = p.mirrored_pairs
+        self._speed_key = None  # _speed_terms computes afresh
         self._a, self._b = p.front_axle_distance, p.rear_axle_distance
         self._mass, self._yaw_inertia = p.mass, p.yaw_inertia
         self._front_tire, self._rear_tire = front_tire, rear_tire
@@ -468,17 +478,15 @@ class VehicleModel:
         (eq V4): (F(alpha) - F(-alpha)) / 2, and the same for Mz.
         """
         front_angle, rear_angle = math.atan(front_slip), math.atan(rear_slip)
-        front_force, front_moment = self._front_tire.side_slip(
-            front_angle, self._front_load)
-        rear_force, _ = self._rear_tire.side_slip(rear_angle,
-                                                  self._rear_load)
-        if self._parameters.mirrored_pairs:
-            mirror_force, mirror_moment = self._front_tire.side_slip(
-                -front_angle, self._front_load)
+        front, rear = self._front_tire.side_slip, self._rear_tire.side_slip
+        front_load, rear_load = self._front_load, self._rear_load
+        front_force, front_moment = front(front_angle, front_load)
+        rear_force = rear(rear_angle, rear_load)[0]
+        if self._mirrored:
+            mirror_force, mirror_moment = front(-front_angle, front_load)
             front_force = 0.5 * (front_force - mirror_force)
             front_moment = 0.5 * (front_moment - mirror_moment)
-            rear_force = 0.5 * (rear_force - self._rear_tire.side_slip(
-                -rear_angle, self._rear_load)[0])
+            rear_force = 0.5 * (rear_force - rear(-rear_angle, rear_load)[0])
         return float(front_force), float(front_moment), float(rear_force)
 
     def _derivative(self, state, tires, cos_steer, sin_steer, speed,
@@ -536,51 +544,99 @@ class VehicleModel:
                 slope_r = 2.0 * (tires[2] - previous[3]) / change
         return slope_f, slope_r
 
-    def _advance(self, steer_angle, speed, h):
+    def _speed_terms(self, speed, h):
+        """
+        Return what every step at this speed and length shares (kept).
+
+        The damping of eq V5 and the rear axle's entries of h J and of the
+        rate, which depend on nothing but the speed, h and the settings.
+        """
+        key = (speed, h)
+        if key != self._speed_key:
+            b, sigma_r = self._b, self._sigma_rear
+            damp_f, damp_r = self._damping(speed)
+            ss = -abs(speed) / sigma_r  # d(ds_r/dt)/ds_r
+            drv, drr = -damp_r / sigma_r, damp_r * b / sigma_r
+            self._speed_key = key
+            self._speed_values = (
+                damp_f, damp_r, -damp_r * ss, drv, drr,
+                h / sigma_r, -b * h / sigma_r, h * ss, h * speed,
+                h / self._mass, h / self._yaw_inertia)
+        return self._speed_values
+
+    def _advance(self, cos_steer, sin_steer, speed, h):
         """
         One exponential Rosenbrock-Euler step [HO] of length h (eq V6).
 
         x + h phi1(h J) f(x): exact for a linear tire with the inputs held;
         J is exact but for the tire slope (``_tire_slopes``).  f(x) uses
-        the tire forces kept from the last evaluation.
+        the tire forces kept from the last evaluation.  h J is built here
+        entry by entry: its rows for the slips (eq S4) are half zeros, and
+        the rear axle's entries are kept per speed (``_speed_terms``).
         """
         a, b = self._a, self._b
-        mass, inertia = self._mass, self._yaw_inertia
-        sigma_f, sigma_r = self._sigma_front, self._sigma_rear
-        cos_steer, sin_steer = math.cos(steer_angle), math.sin(steer_angle)
-        damp_f, damp_r = self._damping(speed)
-        state = self._state
-        lateral_speed, yaw_rate, front_slip, rear_slip = state
-        along = speed * cos_steer + (lateral_speed + a * yaw_rate) * sin_steer
-        # rows of J for ds_f/dt and ds_r/dt (eq S4)
+        sigma_f = self._sigma_front
+        (damp_f, damp_r, damp_r_ss, drv, drr, hrv, hrr, hss, hv, hm,
+         hi) = self._speed_terms(speed, h)
+        lateral_speed, yaw_rate, front_slip, rear_slip = self._state
+        tires = self._tires
+        # eqs S1-S2 for the front axle, S4 for both (as _derivative)
+        front_lateral = lateral_speed + a * yaw_rate
+        along = speed * cos_steer + front_lateral * sin_steer
+        across = front_lateral * cos_steer - speed * sin_steer
+        front_rate = (across - abs(along) * front_slip) / sigma_f
+        rear_rate = (lateral_speed - b * yaw_rate
+                     - abs(speed) * rear_slip) / self._sigma_rear
+        # eqs V3, V5, V1-V2: the rate f(x), times h
+        front_force = 2.0 * tires[0] - damp_f * front_rate
+        rear_force = 2.0 * tires[2] - damp_r * rear_rate
+        side = front_force * cos_steer
+        v0 = (side + rear_force) * hm - hv * yaw_rate
+        v1 = (a * side - b * rear_force) * hi
+        v2, v3 = h * front_rate, h * rear_rate
+        # h J: rows for ds_f/dt and ds_r/dt (eq S4)
         g = (cos_steer - math.copysign(sin_steer, along) * front_slip
              ) / sigma_f  # d(ds_f/dt)/dv_y; d/dr is a g
         ff = -abs(along) / sigma_f  # d(ds_f/dt)/ds_f
-        rv, rr, ss = 1.0 / sigma_r, -b / sigma_r, -abs(speed) / sigma_r
-        # the axle forces (eqs V3, V5)
+        hg, hff = h * g, h * ff
+        # and for v_y and r, with the axle forces' slopes (eqs V3, V5)
         slope_f, slope_r = self._tire_slopes(front_slip, rear_slip)
         slope_f -= damp_f * ff  # dF_f/ds_f
-        slope_r -= damp_r * ss
-        dfv, drv, drr = -damp_f * g, -damp_r * rv, -damp_r * rr
-        dfr = a * dfv
+        slope_r += damp_r_ss
+        dfv = -damp_f * g * cos_steer  # cos(delta) dF_f/dv_y
         side_f = cos_steer * slope_f
-        jacobian = (
-            ((cos_steer * dfv + drv) / mass,
-             (cos_steer * dfr + drr) / mass - speed,
-             side_f / mass, slope_r / mass),
-            ((a * cos_steer * dfv - b * drv) / inertia,
-             (a * cos_steer * dfr - b * drr) / inertia,
-             a * side_f / inertia, -b * slope_r / inertia),
-            (g, a * g, ff, 0.0),
-            (rv, rr, 0.0, ss))
-        rate = self._derivative(state, self._tires, cos_steer, sin_steer,
-                                speed, damp_f, damp_r)[:4]
-        change = phi_step(jacobian, rate, h)
+        j00, j01 = (dfv + drv) * hm, (a * dfv + drr) * hm - hv
+        j02, j03 = side_f * hm, slope_r * hm
+        j10, j11 = (a * dfv - b * drv) * hi, (a * a * dfv - b * drr) * hi
+        j12, j13 = a * side_f * hi, -b * slope_r * hi
+        # the 1-norm of h J picks the series' terms (as phi_step)
+        norm = max(abs(j00) + abs(j10) + abs(hg) + abs(hrv),
+                   abs(j01) + abs(j11) + abs(a * hg) + abs(hrr),
+                   abs(j02) + abs(j12) + abs(hff),
+                   abs(j03) + abs(j13) + abs(hss))
+        if norm <= _TAYLOR_LIMIT:
+            w0, w1, w2, w3 = v0, v1, v2, v3
+            for inverse in _INVERSES[:bisect_left(_TERM_NORMS, norm)]:
+                v0, v1, v2, v3 = (
+                    inverse * (j00 * v0 + j01 * v1 + j02 * v2 + j03 * v3),
+                    inverse * (j10 * v0 + j11 * v1 + j12 * v2 + j13 * v3),
+                    inverse * (hg * (v0 + a * v1) + hff * v2),
+                    inverse * (hrv * v0 + hrr * v1 + hss * v3))
+                w0 += v0
+                w1 += v1
+                w2 += v2
+                w3 += v3
+        elif math.isfinite(norm):  # h J and h f: phi_step with h = 1
+            w0, w1, w2, w3 = (float(x) for x in _phi_pade(
+                ((j00, j01, j02, j03), (j10, j11, j12, j13),
+                 (hg, a * hg, hff, 0.0), (hrv, hrr, 0.0, hss)),
+                (v0, v1, v2, v3), 1.0, norm))
+        else:
+            raise ValueError(f'step matrix out of range (norm {norm!r})')
         limit = self._slip_limit
-        front_slip += float(change[2])
-        rear_slip += float(change[3])
-        return (lateral_speed + float(change[0]),
-                yaw_rate + float(change[1]),
+        front_slip += w2
+        rear_slip += w3
+        return (lateral_speed + w0, yaw_rate + w1,
                 max(-limit, min(limit, front_slip)),  # eq S5
                 max(-limit, min(limit, rear_slip)))
 
@@ -641,10 +697,13 @@ class VehicleModel:
         try:
             if dt > 0.0:
                 h = dt / substeps
+                cos_steer = math.cos(steer_angle)
+                sin_steer = math.sin(steer_angle)
                 for _ in range(substeps):
-                    state = self._advance(steer_angle, longitudinal_speed, h)
-                    self._previous = (self._state[2], self._tires[0],
-                                      self._state[3], self._tires[2])
+                    state = self._advance(cos_steer, sin_steer,
+                                          longitudinal_speed, h)
+                    old, tires = self._state, self._tires
+                    self._previous = (old[2], tires[0], old[3], tires[2])
                     self._state = state
                     self._tires = self._evaluate_tires(state[2], state[3])
             self._inputs = (steer_angle, longitudinal_speed)
