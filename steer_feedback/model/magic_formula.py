@@ -105,6 +105,8 @@ from steer_feedback.model.tir_file import read_tir, SUPPORTED_FITTYP
 from steer_feedback.model.tir_file import TirFile
 
 EPSILON = 1e-6  # the small number of 4.E6a, 4.E26 and 4.E39, as in [M]
+# the scalar path's functions, bound once
+_atan, _cos, _sin, _sqrt = math.atan, math.cos, math.sin, math.sqrt
 _TWO_OVER_PI = 2.0 / math.pi
 
 # Coefficients that the pressure terms multiply: non-zero needs NOMPRES.
@@ -366,6 +368,26 @@ def _prepare(params, pressure, *values):
     return arrays, (pressure - nominal) / nominal, m, scalar  # 4.E2b
 
 
+def _prepare_float(params, load, pressure):
+    """_prepare for one float load and a float pressure or None: load, dpi."""
+    if pressure is None:
+        pressure = (params.inflation_pressure
+                    if params.inflation_pressure is not None
+                    else params.nominal_pressure)
+        if pressure is None:
+            if not math.isfinite(load):
+                raise ValueError(f'inputs must be finite, got {(load,)!r}')
+            return load, 0.0
+    if not math.isfinite(load + pressure):
+        raise ValueError(f'inputs must be finite, got {(load, pressure)!r}')
+    if not pressure > 0.0:
+        raise ValueError(f'pressure must be positive [Pa], got {pressure!r}')
+    nominal = params.nominal_pressure
+    if nominal is None:
+        return load, 0.0
+    return load, (pressure - nominal) / nominal  # 4.E2b
+
+
 def _load_terms(load, dpi, p, m):
     """Fz, F'z0, dfz and K_y alpha (4.E1, 4.E2a, 4.E25) at zero camber."""
     fz = m.at_least_zero(load)  # off the ground: no force
@@ -513,6 +535,50 @@ def mf_relaxation_length(vertical_load, pressure,
     return _result((sigma,), scalar)[0]
 
 
+# (params, dpi) -> the load-free factors of SideSlipAtLoad; a few kept.
+_LOAD_FREE = {}
+_LOAD_FREE_KEPT = 8
+
+
+def _load_free(params, dpi):
+    """
+    Return the factors of 4.E19-4.E47 that do not depend on F_z.
+
+    For SideSlipAtLoad: computed once per parameters and pressure, so that
+    a new load costs the load terms alone.  The scaling factors are folded
+    in where the equations put them (see ``_evaluate``).
+    """
+    key = (id(params), dpi)
+    found = _LOAD_FREE.get(key)
+    if found is not None and found[0] is params:
+        return found[1]
+    p = params
+    fz0 = p.lfzo * p.nominal_load  # 4.E1
+    lky_over_lmuy = p.lky / p.lmuy
+    terms = (
+        p.vxlow,
+        p.phy1 * p.lhy, p.phy2 * p.lhy,  # 4.E27
+        p.pvy1 * p.lvy * p.lmuy, p.pvy2 * p.lvy * p.lmuy,  # 4.E29
+        p.pcy1 * p.lcy,  # 4.E21
+        p.pdy1, p.pdy2,
+        (1.0 + p.ppy3 * dpi + p.ppy4 * dpi * dpi) * p.lmuy,  # 4.E23
+        p.pey1 * p.ley, p.pey2 * p.ley,
+        1.0 - p.pey3, 1.0 + p.pey3,  # 4.E24, sgn(alpha_y) = +1, -1
+        p.qhz1, p.qhz2,  # 4.E35
+        p.qbz1 * lky_over_lmuy, p.qbz2 * lky_over_lmuy,
+        p.qbz3 * lky_over_lmuy,  # 4.E40
+        p.qcz1,  # 4.E41
+        p.qdz1, p.qdz2,
+        (1.0 - p.ppz1 * dpi) * p.unloaded_radius / fz0 * p.ltr,  # 4.E43
+        p.qez1, p.qez2, p.qez3, p.qez4 * _TWO_OVER_PI,  # 4.E44
+        p.qbz9 * lky_over_lmuy, p.qbz10,  # 4.E45
+        p.unloaded_radius * p.lres * p.lmuy, p.qdz6, p.qdz7)  # 4.E47
+    if len(_LOAD_FREE) >= _LOAD_FREE_KEPT:
+        _LOAD_FREE.clear()
+    _LOAD_FREE[key] = (params, terms)
+    return terms
+
+
 class SideSlipAtLoad:
     """
     F_y0 and M_z0 of one tire at one load and pressure: the scalar path.
@@ -533,40 +599,48 @@ class SideSlipAtLoad:
 
     def __init__(self, params: MagicFormulaParameters, vertical_load,
                  pressure=None):
-        (load,), dpi, _, scalar = _prepare(params, pressure, vertical_load)
-        if not scalar:
-            raise ValueError('SideSlipAtLoad takes one load, not an array')
-        p, m = params, _ScalarMath
-        fz, fz0, dfz, kya = _load_terms(load, dpi, p, m)
-        self.vertical_load, self.vxlow = load, p.vxlow
+        if vertical_load.__class__ is float and (
+                pressure is None or pressure.__class__ is float):
+            load, dpi = _prepare_float(params, vertical_load, pressure)
+        else:
+            (load,), dpi, _, scalar = _prepare(params, pressure,
+                                               vertical_load)
+            if not scalar:
+                raise ValueError('SideSlipAtLoad takes one load, not an '
+                                 'array')
+        fz, fz0, dfz, kya = _load_terms(load, dpi, params, _ScalarMath)
+        (vxlow, phy1, phy2, pvy1, pvy2, cy, pdy1, pdy2, pressure_mu, pey1,
+         pey2, ey_up, ey_down, qhz1, qhz2, qbz1, qbz2, qbz3, ct, qdz1, qdz2,
+         trail_scale, qez1, qez2, qez3, et_slope, br, qbz10,
+         residual_scale, qdz6, qdz7) = _load_free(params, dpi)
+        self.vertical_load, self.vxlow = load, vxlow
         self.pressure = pressure
         self.cornering_stiffness = kya  # 4.E25
-        self._shy = (p.phy1 + p.phy2 * dfz) * p.lhy  # 4.E27
-        self._svy = fz * (p.pvy1 + p.pvy2 * dfz) * p.lvy * p.lmuy  # 4.E29
-        self._cy = cy = p.pcy1 * p.lcy  # 4.E21
-        muy = ((p.pdy1 + p.pdy2 * dfz)
-               * (1.0 + p.ppy3 * dpi + p.ppy4 * dpi * dpi) * p.lmuy)  # 4.E23
+        self._shy = phy1 + phy2 * dfz  # 4.E27
+        self._svy = fz * (pvy1 + pvy2 * dfz)  # 4.E29
+        self._cy = cy  # 4.E21
+        muy = (pdy1 + pdy2 * dfz) * pressure_mu  # 4.E23
         self.friction_coefficient = muy
         self._dy = dy = muy * fz  # 4.E22
         self.peak_force = abs(dy)
-        curvature = p.pey1 + p.pey2 * dfz
+        curvature = pey1 + pey2 * dfz
         # 4.E24 for sgn(alpha_y) = +1 and -1
-        self._ey_up = min(curvature * (1.0 - p.pey3) * p.ley, 1.0)
-        self._ey_down = min(curvature * (1.0 + p.pey3) * p.ley, 1.0)
-        self._by = by = kya / (cy * dy + EPSILON * m.sign(dy))  # 4.E26
-        self._sht = p.qhz1 + p.qhz2 * dfz  # 4.E35
-        self._kya_prime = kya + EPSILON * m.sign(kya)  # 4.E39
-        self._bt = bt = ((p.qbz1 + p.qbz2 * dfz + p.qbz3 * dfz * dfz)
-                         * p.lky / p.lmuy)  # 4.E40
-        self._ct = ct = p.qcz1  # 4.E41
+        self._ey_up = min(curvature * ey_up, 1.0)
+        self._ey_down = min(curvature * ey_down, 1.0)
+        self._by = by = kya / (cy * dy + (
+            EPSILON if dy >= 0.0 else -EPSILON))  # 4.E26
+        self._sht = qhz1 + qhz2 * dfz  # 4.E35
+        self._kya_prime = kya + (
+            EPSILON if kya >= 0.0 else -EPSILON)  # 4.E39
+        self._bt = bt = qbz1 + (qbz2 + qbz3 * dfz) * dfz  # 4.E40
+        self._ct = ct  # 4.E41
         self._btct = bt * ct
-        self._dt = ((p.qdz1 + p.qdz2 * dfz) * (1.0 - p.ppz1 * dpi)
-                    * fz * p.unloaded_radius / fz0 * p.ltr)  # 4.E42-43
-        self._et = p.qez1 + p.qez2 * dfz + p.qez3 * dfz * dfz  # 4.E44
-        self._et_slope = p.qez4 * _TWO_OVER_PI
-        self._br = p.qbz9 * p.lky / p.lmuy + p.qbz10 * by * cy  # 4.E45
-        self._dr = (fz * p.unloaded_radius * (p.qdz6 + p.qdz7 * dfz)
-                    * p.lres * p.lmuy)  # 4.E47 without its cos(alpha)
+        self._dt = (qdz1 + qdz2 * dfz) * fz * trail_scale  # 4.E42-43
+        self._et = qez1 + (qez2 + qez3 * dfz) * dfz  # 4.E44
+        self._et_slope = et_slope
+        self._br = br + qbz10 * by * cy  # 4.E45
+        self._dr = fz * (qdz6 + qdz7 * dfz) * residual_scale  # 4.E47
+        # (4.E47 without its cos(alpha))
 
     def __call__(self, slip_angle: float, offset_scale: float = 1.0):
         """
@@ -576,14 +650,14 @@ class SideSlipAtLoad:
         1 without the low-speed reduction).  The caller passes finite
         floats: nothing is checked here.
         """
-        atan, cos = math.atan, math.cos
+        atan, cos = _atan, _cos
         shy = self._shy * offset_scale
         svy = self._svy * offset_scale
         alpha_y = slip_angle + shy  # 4.E20
-        ey = self._ey_up if alpha_y >= 0.0 else self._ey_down
         x = self._by * alpha_y
-        force = self._dy * math.sin(self._cy * atan(
-            x - ey * (x - atan(x)))) + svy  # 4.E19
+        force = self._dy * _sin(self._cy * atan(x - (
+            self._ey_up if alpha_y >= 0.0 else self._ey_down
+        ) * (x - atan(x)))) + svy  # 4.E19, 4.E24
         alpha_t = slip_angle + self._sht  # 4.E34
         et = self._et * (1.0 + self._et_slope * atan(self._btct * alpha_t))
         if et > 1.0:  # 4.E44
@@ -592,9 +666,10 @@ class SideSlipAtLoad:
         cos_alpha = cos(slip_angle)
         trail = self._dt * cos(self._ct * atan(
             xt - et * (xt - atan(xt)))) * cos_alpha  # 4.E33
-        alpha_r = slip_angle + shy + svy / self._kya_prime  # 4.E37
-        residual = self._dr * cos_alpha * cos(
-            atan(self._br * alpha_r)) * cos_alpha  # 4.E36, 4.E47
+        # 4.E36 and 4.E47 with cos(atan(u)) = 1 / sqrt(1 + u^2), u =
+        # B_r alpha_r (4.E37)
+        u = self._br * (slip_angle + shy + svy / self._kya_prime)
+        residual = self._dr * cos_alpha * cos_alpha / _sqrt(1.0 + u * u)
         return force, residual - trail * force  # 4.E31
 
     def offset_scale(self, speed: float) -> float:
