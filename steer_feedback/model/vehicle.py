@@ -609,7 +609,14 @@ class VehicleModel:
         j02, j03 = side_f * hm, slope_r * hm
         j10, j11 = (a * dfv - b * drv) * hi, (a * a * dfv - b * drr) * hi
         j12, j13 = a * side_f * hi, -b * slope_r * hi
-        # the 1-norm of h J picks the series' terms (as phi_step)
+        # The series runs on the slips scaled by 4 (s' = 4 s; h J' = D^-1 h
+        # J D, D = diag(1, 1, 1/4, 1/4)): exact in binary, and it shrinks
+        # the 1-norm that picks the terms (13 -> 11 at 20 m/s, 12 -> 9 at
+        # 5 m/s), the slips' columns being the largest.
+        j02, j03, j12, j13 = (0.25 * j02, 0.25 * j03, 0.25 * j12,
+                              0.25 * j13)
+        hg, hrv, hrr = 4.0 * hg, 4.0 * hrv, 4.0 * hrr
+        v2, v3 = 4.0 * v2, 4.0 * v3
         norm = max(abs(j00) + abs(j10) + abs(hg) + abs(hrv),
                    abs(j01) + abs(j11) + abs(a * hg) + abs(hrr),
                    abs(j02) + abs(j12) + abs(hff),
@@ -626,13 +633,17 @@ class VehicleModel:
                 w1 += v1
                 w2 += v2
                 w3 += v3
-        elif math.isfinite(norm):  # h J and h f: phi_step with h = 1
-            w0, w1, w2, w3 = (float(x) for x in _phi_pade(
-                ((j00, j01, j02, j03), (j10, j11, j12, j13),
-                 (hg, a * hg, hff, 0.0), (hrv, hrr, 0.0, hss)),
-                (v0, v1, v2, v3), 1.0, norm))
+        elif math.isfinite(norm):  # phi_step's Pade on h J and h f, h = 1
+            jacobian = ((j00, j01, 4.0 * j02, 4.0 * j03),
+                        (j10, j11, 4.0 * j12, 4.0 * j13),
+                        (0.25 * hg, 0.25 * a * hg, hff, 0.0),
+                        (0.25 * hrv, 0.25 * hrr, 0.0, hss))
+            w0, w1, w2, w3 = (float(x) for x in phi_step(
+                jacobian, (v0, v1, 0.25 * v2, 0.25 * v3), 1.0))
+            w2, w3 = 4.0 * w2, 4.0 * w3
         else:
             raise ValueError(f'step matrix out of range (norm {norm!r})')
+        w2, w3 = 0.25 * w2, 0.25 * w3  # back from s'
         limit = self._slip_limit
         front_slip += w2
         rear_slip += w3
