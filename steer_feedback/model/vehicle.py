@@ -544,24 +544,21 @@ class VehicleModel:
                 slope_r = 2.0 * (tires[2] - previous[3]) / change
         return slope_f, slope_r
 
-    def _speed_terms(self, speed, h):
+    def _speed_terms(self, speed):
         """
-        Return what every step at this speed and length shares (kept).
+        Return what every step at this speed shares (kept for the next).
 
-        The damping of eq V5 and the rear axle's entries of h J and of the
-        rate, which depend on nothing but the speed, h and the settings.
+        The damping of eq V5 and the rear axle's entries of J, which
+        depend on nothing but the speed and the settings.
         """
-        key = (speed, h)
-        if key != self._speed_key:
+        if speed != self._speed_key:
             b, sigma_r = self._b, self._sigma_rear
             damp_f, damp_r = self._damping(speed)
             ss = -abs(speed) / sigma_r  # d(ds_r/dt)/ds_r
-            drv, drr = -damp_r / sigma_r, damp_r * b / sigma_r
-            self._speed_key = key
-            self._speed_values = (
-                damp_f, damp_r, -damp_r * ss, drv, drr,
-                h / sigma_r, -b * h / sigma_r, h * ss, h * speed,
-                h / self._mass, h / self._yaw_inertia)
+            self._speed_key = speed
+            self._speed_values = (damp_f, damp_r, -damp_r * ss,
+                                  -damp_r / sigma_r, damp_r * b / sigma_r,
+                                  ss)
         return self._speed_values
 
     def _advance(self, cos_steer, sin_steer, speed, h):
@@ -575,9 +572,10 @@ class VehicleModel:
         the rear axle's entries are kept per speed (``_speed_terms``).
         """
         a, b = self._a, self._b
-        sigma_f = self._sigma_front
-        (damp_f, damp_r, damp_r_ss, drv, drr, hrv, hrr, hss, hv, hm,
-         hi) = self._speed_terms(speed, h)
+        sigma_f, sigma_r = self._sigma_front, self._sigma_rear
+        damp_f, damp_r, damp_r_ss, drv, drr, ss = self._speed_terms(speed)
+        hrv, hrr, hss = h / sigma_r, -b * h / sigma_r, h * ss
+        hv, hm, hi = h * speed, h / self._mass, h / self._yaw_inertia
         lateral_speed, yaw_rate, front_slip, rear_slip = self._state
         tires = self._tires
         # eqs S1-S2 for the front axle, S4 for both (as _derivative)
@@ -586,7 +584,7 @@ class VehicleModel:
         across = front_lateral * cos_steer - speed * sin_steer
         front_rate = (across - abs(along) * front_slip) / sigma_f
         rear_rate = (lateral_speed - b * yaw_rate
-                     - abs(speed) * rear_slip) / self._sigma_rear
+                     - abs(speed) * rear_slip) / sigma_r
         # eqs V3, V5, V1-V2: the rate f(x), times h
         front_force = 2.0 * tires[0] - damp_f * front_rate
         rear_force = 2.0 * tires[2] - damp_r * rear_rate
