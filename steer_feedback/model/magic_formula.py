@@ -595,7 +595,7 @@ class SideSlipAtLoad:
                  'peak_force', 'friction_coefficient', '_shy', '_svy', '_cy',
                  '_dy', '_by', '_ey_up', '_ey_down', '_sht', '_bt', '_ct',
                  '_dt', '_et', '_et_slope', '_btct', '_kya_prime', '_br',
-                 '_dr')
+                 '_dr', '_terms')
 
     def __init__(self, params: MagicFormulaParameters, vertical_load,
                  pressure=None):
@@ -640,7 +640,11 @@ class SideSlipAtLoad:
         self._et_slope = et_slope
         self._br = br + qbz10 * by * cy  # 4.E45
         self._dr = fz * (qdz6 + qdz7 * dfz) * residual_scale  # 4.E47
-        # (4.E47 without its cos(alpha))
+        # (4.E47 without its cos(alpha)); for __call__, in one tuple
+        self._terms = (self._shy, self._svy, by, dy, cy, self._ey_up,
+                       self._ey_down, self._sht, self._et, et_slope,
+                       self._btct, bt, self._dt, ct, self._br,
+                       self._kya_prime, self._dr)
 
     def __call__(self, slip_angle: float, offset_scale: float = 1.0):
         """
@@ -650,26 +654,28 @@ class SideSlipAtLoad:
         1 without the low-speed reduction).  The caller passes finite
         floats: nothing is checked here.
         """
+        (shy, svy, by, dy, cy, ey_up, ey_down, sht, et, et_slope, btct, bt,
+         dt, ct, br, kya_prime, dr) = self._terms
         atan, cos = _atan, _cos
-        shy = self._shy * offset_scale
-        svy = self._svy * offset_scale
+        shy *= offset_scale
+        svy *= offset_scale
         alpha_y = slip_angle + shy  # 4.E20
-        x = self._by * alpha_y
-        force = self._dy * _sin(self._cy * atan(x - (
-            self._ey_up if alpha_y >= 0.0 else self._ey_down
+        x = by * alpha_y
+        force = dy * _sin(cy * atan(x - (
+            ey_up if alpha_y >= 0.0 else ey_down
         ) * (x - atan(x)))) + svy  # 4.E19, 4.E24
-        alpha_t = slip_angle + self._sht  # 4.E34
-        et = self._et * (1.0 + self._et_slope * atan(self._btct * alpha_t))
+        alpha_t = slip_angle + sht  # 4.E34
+        et *= 1.0 + et_slope * atan(btct * alpha_t)
         if et > 1.0:  # 4.E44
             et = 1.0
-        xt = self._bt * alpha_t
+        xt = bt * alpha_t
         cos_alpha = cos(slip_angle)
-        trail = self._dt * cos(self._ct * atan(
+        trail = dt * cos(ct * atan(
             xt - et * (xt - atan(xt)))) * cos_alpha  # 4.E33
         # 4.E36 and 4.E47 with cos(atan(u)) = 1 / sqrt(1 + u^2), u =
         # B_r alpha_r (4.E37)
-        u = self._br * (slip_angle + shy + svy / self._kya_prime)
-        residual = self._dr * cos_alpha * cos_alpha / _sqrt(1.0 + u * u)
+        u = br * (slip_angle + shy + svy / kya_prime)
+        residual = dr * cos_alpha * cos_alpha / _sqrt(1.0 + u * u)
         return force, residual - trail * force  # 4.E31
 
     def offset_scale(self, speed: float) -> float:
