@@ -40,8 +40,12 @@ BENCH_DOMAINS = range(215, 233)
 # CLI gets the same settings as a --params-file override (params_override).
 # A new configuration is one more line here.
 MODEL_CONFIGURATIONS = {
-    'paper': {'aligning': False},  # the paper's contact-patch moment alone
-    'at-speed': {},  # FeedbackConfig(): the default, the tire at speed on
+    # the paper's contact-patch moment alone, one tire
+    'paper': {'aligning': False, 'steering_system': False},
+    # one steered tire at speed (issue 10)
+    'at-speed': {'steering_system': False},
+    # FeedbackConfig(): the default, two tires and the steering system
+    'axle': {},
 }
 
 

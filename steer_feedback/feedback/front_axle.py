@@ -59,10 +59,10 @@ import math
 from typing import NamedTuple
 
 from steer_feedback.feedback.road_wheel import STEER_ANGLE_LIMIT, VehicleTire
-from steer_feedback.model import (ackermann_levers, advance_transient_slip,
+from steer_feedback.model import (advance_transient_slip, axle_kinematics,
                                   combined_limit_scale, low_speed_scale,
-                                  road_wheel_angles, steering_axis_moment,
-                                  SteeringSystem, VehicleModel, wheel_loads)
+                                  steering_axis_moment, SteeringSystem,
+                                  VehicleModel, wheel_loads)
 from steer_feedback.model.contact_patch import friction_moment_limit
 
 LEFT, RIGHT = 0, 1
@@ -217,7 +217,7 @@ class FrontAxle:
         """Each wheel's steer rate per mean steer rate, (left, right)."""
         if mean_angle == self._mean_angle:
             return self._levers
-        return ackermann_levers(_limited(mean_angle), self._geometry)
+        return axle_kinematics(_limited(mean_angle), self._geometry)[1]
 
     def advance(self, dt, mean_angle, speed, motion, substeps):
         """
@@ -247,7 +247,7 @@ class FrontAxle:
             self._motion = (speed, lateral, yaw_rate)
             self.source = 'model'
         longitudinal, lateral, yaw_rate = self._motion
-        angles = road_wheel_angles(mean_angle, self._geometry)
+        angles, levers = axle_kinematics(mean_angle, self._geometry)
         leftward = lateral + yaw_rate * self._a  # eq S1 at the front axle
         for side, offset in ((LEFT, self._half_track),
                              (RIGHT, -self._half_track)):
@@ -260,7 +260,7 @@ class FrontAxle:
             self._slips[side] = advance_transient_slip(
                 self._slips[side], along, across, dt,
                 self.relaxation_length, self._slip_limit)
-        self._evaluate(mean_angle, angles)
+        self._evaluate(mean_angle, angles, levers)
 
     def _take_over(self, vehicle):
         """Start the vehicle model from the last measured motion."""
@@ -270,14 +270,13 @@ class FrontAxle:
         front = 0.5 * (self._slips[LEFT] + self._slips[RIGHT])
         vehicle.set_state((lateral, yaw_rate, front, rear))
 
-    def _evaluate(self, mean_angle, angles=None):
+    def _evaluate(self, mean_angle, angles=None, levers=None):
         """Compute the loads, forces and limit scales at the slips."""
         self._mean_angle = mean_angle
-        limited = _limited(mean_angle)
         if angles is None:
-            angles = road_wheel_angles(limited, self._geometry)
-        self._angles = angles
-        self._levers = ackermann_levers(limited, self._geometry)
+            angles, levers = axle_kinematics(_limited(mean_angle),
+                                             self._geometry)
+        self._angles, self._levers = angles, levers
         longitudinal, _, yaw_rate = self._motion
         loads = wheel_loads(self._geometry.static_front_axle_load,
                             longitudinal * yaw_rate, self._geometry)
@@ -315,13 +314,15 @@ class FrontAxle:
         self.limit_scales = tuple(limits)
 
     def hand_wheel_torque(self, contact_patch_moments, hand_wheel_angle,
-                          hand_wheel_rate, speed):
+                          hand_wheel_rate, speed, through_ratio=False):
         """
         Return the HandWheelTorque of the tick and fill the reports.
 
         contact_patch_moments: (left, right) twist moments [N m];
         hand_wheel_angle [rad] and hand_wheel_rate [rad/s] of the hand
-        wheel; speed [m/s] for the assist map.
+        wheel; speed [m/s] for the assist map.  through_ratio: the hand
+        wheel's angle is the road wheels' through the ratio, so the levers
+        at the mean road-wheel angle are the ones already computed.
         """
         geometry, angles, loads = self._geometry, self._angles, self._loads
         moments, reports = [], []
@@ -343,7 +344,8 @@ class FrontAxle:
                               + self._side_forces[RIGHT][0])
         return self.system.hand_wheel_torque(
             moments[LEFT], moments[RIGHT], hand_wheel_angle,
-            hand_wheel_rate, speed)
+            hand_wheel_rate, speed,
+            self._levers if through_ratio else None)
 
 
 def _limited(angle):

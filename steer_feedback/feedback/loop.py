@@ -518,7 +518,8 @@ class FeedbackLoop:
             hand_source = 'road_wheel'
         left_moment, right_moment = self.model.moment, self.right_model.moment
         hand_wheel = axle.hand_wheel_torque((left_moment, right_moment),
-                                            hand_angle, hand_rate, speed)
+                                            hand_angle, hand_rate, speed,
+                                            hand is None)
         goal = 0.0 if stale or not self._enabled else 1.0
         torque, self._fade, saturated = shape_output(
             hand_wheel.total, self._torque, self._fade, goal, cfg, dt)

@@ -32,7 +32,8 @@ combined         combined friction: the side force's share shrinks M_f,lim
 Everything public is importable from here, as ``steer_feedback.model.X``.
 """
 
-from steer_feedback.model.axle import (ackermann_levers, AxleGeometry,
+from steer_feedback.model.axle import (ackermann_levers, axle_kinematics,
+                                       AxleGeometry,
                                        gravity_centring_moment,
                                        road_wheel_angles, steering_axis_moment,
                                        SteeringAxisMoment, wheel_loads)
@@ -80,6 +81,7 @@ __all__ = [
     'advance_transient_slip',
     'angle_gain',
     'AssistMap',
+    'axle_kinematics',
     'AxleGeometry',
     'AxleTorque',
     'check_fields',

@@ -321,6 +321,32 @@ def ackermann_levers(mean_road_wheel_angle: float,
             1.0 + share * (2.0 * rate_right / total - 1.0))
 
 
+def axle_kinematics(mean_road_wheel_angle: float,
+                    geometry: AxleGeometry) -> tuple:
+    """
+    Return (road_wheel_angles, ackermann_levers) of one mean angle.
+
+    The two functions' results, from one evaluation of the turning
+    curvature: for a loop that needs both every step.
+    """
+    curvature = _turning_curvature(mean_road_wheel_angle, geometry)
+    length, half_track = geometry.wheelbase, 0.5 * geometry.track_width
+    share = geometry.ackermann_percentage / 100.0
+    lk = length * curvature
+    inner = 1.0 - half_track * curvature
+    outer = 1.0 + half_track * curvature
+    left = math.atan2(lk, inner)
+    right = math.atan2(lk, outer)
+    lk2 = lk * lk
+    rate_left = 1.0 / (inner * inner + lk2)
+    rate_right = 1.0 / (outer * outer + lk2)
+    total = rate_left + rate_right
+    return ((mean_road_wheel_angle + share * (left - mean_road_wheel_angle),
+             mean_road_wheel_angle + share * (right - mean_road_wheel_angle)),
+            (1.0 + share * (2.0 * rate_left / total - 1.0),
+             1.0 + share * (2.0 * rate_right / total - 1.0)))
+
+
 def wheel_loads(axle_load: float, lateral_acceleration: float,
                 geometry: AxleGeometry) -> tuple:
     """

@@ -527,7 +527,8 @@ class SteeringSystem:
 
     def hand_wheel_torque(self, left_axis_moment, right_axis_moment,
                           hand_wheel_angle: float, hand_wheel_rate: float,
-                          vehicle_speed: float) -> HandWheelTorque:
+                          vehicle_speed: float,
+                          levers: tuple = None) -> HandWheelTorque:
         """
         Hand-wheel torque [N m] with its parts.
 
@@ -535,7 +536,10 @@ class SteeringSystem:
         steering axis, a SteeringAxisMoment (its parts are kept apart) or
         a number [N m] (counted as ``tires``); hand_wheel_angle [rad] and
         hand_wheel_rate [rad/s] of the hand wheel; vehicle_speed [m/s]
-        (the assist map's speed).  Non-finite inputs raise ValueError.
+        (the assist map's speed).  levers: the Ackermann levers at the
+        mean road-wheel angle of hand_wheel_angle, for a caller that has
+        them (a loop); None computes them.  Non-finite inputs raise
+        ValueError.
         """
         if not math.isfinite(hand_wheel_angle + hand_wheel_rate
                              + vehicle_speed):
@@ -547,11 +551,12 @@ class SteeringSystem:
         return self._torque(_road_parts(left_axis_moment),
                             _road_parts(right_axis_moment), mean,
                             hand_wheel_angle, hand_wheel_rate,
-                            vehicle_speed)
+                            vehicle_speed, levers)
 
-    def _torque(self, left, right, mean, theta, rate, speed):
+    def _torque(self, left, right, mean, theta, rate, speed, levers=None):
         p = self._parameters
-        lever_left, lever_right = ackermann_levers(mean, self._geometry)
+        lever_left, lever_right = (ackermann_levers(mean, self._geometry)
+                                   if levers is None else levers)
         gain = p.efficiency * angle_gain(theta, p)
         left_gain, right_gain = gain * lever_left, gain * lever_right
         tires = left_gain * left[0] + right_gain * right[0]

@@ -9,7 +9,8 @@ import math
 import numpy as np
 import pytest
 from scipy import optimize
-from steer_feedback.model import ackermann_levers, AxleGeometry
+from steer_feedback.model import ackermann_levers, axle_kinematics
+from steer_feedback.model import AxleGeometry
 from steer_feedback.model import contact_patch, gravity_centring_moment
 from steer_feedback.model import road_wheel_angles, steering_axis_moment
 from steer_feedback.model import TireParameters, wheel_loads
@@ -291,3 +292,10 @@ def test_bad_axis_moment_inputs_are_refused():
             steering_axis_moment('left', *bad, GEOMETRY)
     with pytest.raises(ValueError, match='vertical_load'):
         gravity_centring_moment('left', 0.1, -5.0, GEOMETRY)
+
+
+@pytest.mark.parametrize('mean', [0.0, 0.1, -0.4, 1.2])
+def test_axle_kinematics_is_road_wheel_angles_and_levers_at_once(mean):
+    geometry = AxleGeometry()
+    assert axle_kinematics(mean, geometry) == (
+        road_wheel_angles(mean, geometry), ackermann_levers(mean, geometry))
