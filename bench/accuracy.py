@@ -110,7 +110,10 @@ def via_feedback_loop(case, step, inputs_per_step=1):
     the tick that ends it, which integrates with their mean, as the node
     does when its inputs come faster than its timer.
     """
-    loop = FeedbackLoop(config=FeedbackConfig(integration_step=step))
+    # the paper's model alone (one tire, no tire at speed): the reference
+    # is the paper's equations
+    loop = FeedbackLoop(config=FeedbackConfig(
+        integration_step=step, aligning=False, steering_system=False))
     count = int(round(case.duration / step))
     t = np.arange(count + 1) * step
     fed = np.arange(count * inputs_per_step) * (step / inputs_per_step)

@@ -307,7 +307,7 @@ class FrontAxle:
         limits = []
         for side in (LEFT, RIGHT):
             share = self._limit_by_load(loads[side])
-            if self._combined and self._aligning:
+            if share > 0.0 and self._combined and self._aligning:
                 share *= combined_limit_scale(forces[side][0], loads[side],
                                               self._friction)
             limits.append(share)

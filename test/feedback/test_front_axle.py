@@ -236,3 +236,17 @@ def test_the_assist_map_takes_three_quarters_of_the_road_at_parking():
     road = parts.tires + parts.trail + parts.gravity_centring
     assert parts.total == pytest.approx(road / 4.0, rel=1e-12)
     assert parts.assist == pytest.approx(-0.75 * road, rel=1e-12)
+
+
+def test_a_wheel_lifted_in_a_hard_turn_keeps_the_loop_running():
+    # 300 km/h, steering at 5 deg/s: past 1 g the steady load transfer
+    # lifts the inner (left) wheel, which then carries 0 N and leaves its
+    # contact patch no friction moment (found by make bench's accuracy).
+    loop = FeedbackLoop(config=free())
+    results = run(loop, 0.6, rate=5 * DEG, speed=300 / 3.6)
+    lifted = [r for r in results if r.left.vertical_load == 0.0]
+    assert lifted, min(r.left.vertical_load for r in results)
+    assert lifted[-1].right.vertical_load == pytest.approx(2 * 1962.0)
+    assert loop.axle.limit_scales[0] == 0.0
+    assert loop.model.effective_moment_limit == 0.0
+    assert all(math.isfinite(r.torque) for r in results)
