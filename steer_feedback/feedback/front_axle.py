@@ -58,7 +58,10 @@ from dataclasses import replace
 import math
 from typing import NamedTuple
 
-from steer_feedback.feedback.road_wheel import STEER_ANGLE_LIMIT, VehicleTire
+from steer_feedback.feedback.road_wheel import (STEER_ANGLE_LIMIT,
+                                                step_vehicle,
+                                                taken_over_state,
+                                                VehicleTire)
 from steer_feedback.model import (advance_transient_slip, axle_kinematics,
                                   combined_limit_scale, low_speed_scale,
                                   steering_axis_moment, SteeringSystem,
@@ -234,14 +237,12 @@ class FrontAxle:
             self.source = 'odometry'
         else:
             vehicle = self._vehicle
-            if self.source == 'odometry':
-                self._take_over(vehicle)
-            front, rear = self._vehicle_tires
-            if front.roll_at(speed) | rear.roll_at(speed):
-                vehicle.set_state(vehicle.state)  # its forces at the speed
-            try:
-                vehicle.step(mean_angle, speed, dt, substeps, report=False)
-            except ValueError:  # past the float range: the state is kept
+            if self.source == 'odometry':  # from the last measured motion
+                vehicle.set_state(taken_over_state(
+                    self._motion, 0.5 * (self._slips[LEFT]
+                                         + self._slips[RIGHT]), self._b))
+            if not step_vehicle(vehicle, self._vehicle_tires, mean_angle,
+                                speed, dt, substeps):
                 self.failed_steps += 1
             lateral, yaw_rate = vehicle.state[0], vehicle.state[1]
             self._motion = (speed, lateral, yaw_rate)
@@ -261,14 +262,6 @@ class FrontAxle:
                 self._slips[side], along, across, dt,
                 self.relaxation_length, self._slip_limit)
         self._evaluate(mean_angle, angles, levers)
-
-    def _take_over(self, vehicle):
-        """Start the vehicle model from the last measured motion."""
-        longitudinal, lateral, yaw_rate = self._motion
-        rear = lateral - self._b * yaw_rate  # eq S4's equilibrium, rear
-        rear = rear / abs(longitudinal) if longitudinal else 0.0
-        front = 0.5 * (self._slips[LEFT] + self._slips[RIGHT])
-        vehicle.set_state((lateral, yaw_rate, front, rear))
 
     def _evaluate(self, mean_angle, angles=None, levers=None):
         """Compute the loads, forces and limit scales at the slips."""

@@ -462,22 +462,39 @@ class FeedbackLoop:
             return motion.value, motion.lateral_speed, motion.yaw_rate
         return None
 
+    def _advance_stage(self, stage, now, last, dt, steer_rate, speed,
+                       rate_until, motion):
+        """
+        Advance RoadWheel or FrontAxle over the tick; return if it moved.
+
+        The steer angle held (or moved by the rate), the motion measured
+        while the slip is to come from it, else None (the vehicle model).
+        """
+        if rate_until is None or not dt > 0.0:
+            return False
+        fresh = motion.is_fresh(now, self.config.input_timeout)
+        steer = self._held_steer(now, last, steer_rate, rate_until)
+        substeps, _ = capped_substeps(dt, self.config)
+        stage.advance(dt, steer, speed, self._measured_motion(motion, fresh),
+                      substeps)
+        return True
+
+    def _odometry_stale(self, motion, now):
+        """Return (ODOMETRY,) when the slip needs odometry that is stale."""
+        if self.config.slip_source == 'odometry' and not motion.is_fresh(
+                now, self.config.input_timeout):
+            return (ODOMETRY,)
+        return ()
+
     def _at_speed(self, now, last, dt, steer_rate, speed, rate_until,
                   source, stale, steps, motion):
         """Run the at-speed stage and the output stage of a tick."""
         cfg = self.config
         wheel = self.road_wheel
-        motion_fresh = motion.is_fresh(now, cfg.input_timeout)
-        if rate_until is not None and dt > 0.0:
-            steer = self._held_steer(now, last, steer_rate, rate_until)
-            substeps, _ = capped_substeps(dt, cfg)
-            wheel.advance(dt, steer, speed,
-                          self._measured_motion(motion, motion_fresh),
-                          substeps)
-            if cfg.combined_friction:
-                self.model.set_limit_scale(wheel.limit_scale)
-        if cfg.slip_source == 'odometry' and not motion_fresh:
-            stale += (ODOMETRY,)
+        if self._advance_stage(wheel, now, last, dt, steer_rate, speed,
+                               rate_until, motion) and cfg.combined_friction:
+            self.model.set_limit_scale(wheel.limit_scale)
+        stale += self._odometry_stale(motion, now)
         moment = self.model.moment
         road_wheel_moment = wheel.moment(moment, cfg.mechanical_trail)
         goal = 0.0 if stale or not self._enabled else 1.0
@@ -494,18 +511,12 @@ class FeedbackLoop:
         """Run the steered-axle stage and the output stage of a tick."""
         cfg = self.config
         axle = self.axle
-        motion_fresh = motion.is_fresh(now, cfg.input_timeout)
-        if rate_until is not None and dt > 0.0:
-            steer = self._held_steer(now, last, steer_rate, rate_until)
-            substeps, _ = capped_substeps(dt, cfg)
-            axle.advance(dt, steer, speed,
-                         self._measured_motion(motion, motion_fresh),
-                         substeps)
+        if self._advance_stage(axle, now, last, dt, steer_rate, speed,
+                               rate_until, motion):
             left_scale, right_scale = axle.limit_scales
             self.model.set_limit_scale(left_scale)
             self.right_model.set_limit_scale(right_scale)
-        if cfg.slip_source == 'odometry' and not motion_fresh:
-            stale += (ODOMETRY,)
+        stale += self._odometry_stale(motion, now)
         system = axle.system
         if hand is not None:
             hand_angle, hand_rate = hand

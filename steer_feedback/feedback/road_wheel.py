@@ -107,6 +107,37 @@ class VehicleTire:
         return self._tire.relaxation_length(vertical_load)
 
 
+def step_vehicle(vehicle, tires, steer_angle, speed, dt, substeps):
+    """
+    Step the single-track model of a stage; return False if it refused.
+
+    tires: the model's (front, rear) VehicleTire, told the wheel speed
+    first (their low-speed scale: the model's forces are re-evaluated
+    when it changes).  A step past the float range keeps the state.
+    """
+    front, rear = tires
+    if front.roll_at(speed) | rear.roll_at(speed):
+        vehicle.set_state(vehicle.state)  # its forces at the speed
+    try:
+        vehicle.step(steer_angle, speed, dt, substeps, report=False)
+    except ValueError:
+        return False
+    return True
+
+
+def taken_over_state(motion, front_slip, rear_axle_distance):
+    """
+    Return the vehicle model state that continues a measured motion.
+
+    motion: (u, v, r) at the centre of mass; the front slip as it is, the
+    rear at eq S4's equilibrium for that motion.
+    """
+    longitudinal, lateral, yaw_rate = motion
+    rear = lateral - rear_axle_distance * yaw_rate
+    rear = rear / abs(longitudinal) if longitudinal else 0.0
+    return lateral, yaw_rate, front_slip, rear
+
+
 class RoadWheel:
     """
     The at-speed stage's state: the slip, the vehicle model, the forces.
@@ -201,26 +232,16 @@ class RoadWheel:
             self.source = 'odometry'
         else:
             vehicle = self._vehicle
-            if self.source == 'odometry':
-                self._take_over(vehicle)
-            front, rear = self._vehicle_tires
-            if front.roll_at(speed) | rear.roll_at(speed):
-                vehicle.set_state(vehicle.state)  # its forces at the speed
-            try:
-                vehicle.step(steer_angle, speed, dt, substeps, report=False)
-            except ValueError:  # past the float range: the state is kept
+            if self.source == 'odometry':  # from the last odometry
+                vehicle.set_state(taken_over_state(self._motion, self._slip,
+                                                   self._b))
+            if not step_vehicle(vehicle, self._vehicle_tires, steer_angle,
+                                speed, dt, substeps):
                 self.failed_steps += 1
             lateral, yaw_rate, self._slip, _ = vehicle.state
             along = speed * cos_steer + (lateral + a * yaw_rate) * sin_steer
             self.source = 'model'
         self._evaluate(along)
-
-    def _take_over(self, vehicle):
-        """Start the vehicle model from the last odometry and the slip."""
-        longitudinal, lateral, yaw_rate = self._motion
-        rear = lateral - self._b * yaw_rate  # eq S4's equilibrium, rear
-        rear = rear / abs(longitudinal) if longitudinal else 0.0
-        vehicle.set_state((lateral, yaw_rate, self._slip, rear))
 
     def _evaluate(self, along):
         """F_y, M_z and the limit scale at the slip, rolling at along."""
