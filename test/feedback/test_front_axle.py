@@ -34,8 +34,7 @@ def test_parking_gives_both_contact_patches_through_the_gear():
     last = results[-1]
     assert loop.model.moment == pytest.approx(-LIMIT, rel=1e-6)
     assert loop.right_model.moment == pytest.approx(-LIMIT, rel=1e-6)
-    levers = ackermann_levers(last.left.road_wheel_angle * 0 +
-                              loop.axle._mean_angle, loop.axle.geometry)
+    levers = ackermann_levers(loop.axle._mean_angle, loop.axle.geometry)
     expected = (levers[0] * last.left.steering_axis_moment
                 + levers[1] * last.right.steering_axis_moment) / 15.2
     parts = last.hand_wheel
@@ -51,14 +50,21 @@ def test_parking_gives_both_contact_patches_through_the_gear():
 
 
 def test_the_contact_patches_turn_at_their_own_ackermann_rates():
+    # At standstill, 0.3 rad from the centre, 20 ms of steering: the twist
+    # is still far from sliding, so each patch's moment grows with its own
+    # wheel's steer angle, lever x the mean's (eq 22 at small beta).
     loop = FeedbackLoop(config=free())
     rate = 5 * DEG
-    run(loop, 2.0, rate=rate, angle=lambda t: 0.3 + rate * t, speed=0.0)
+    run(loop, 0.2, rate=0.0, angle=0.3, speed=0.0)  # held: both relaxed
+    assert loop.model.moment == 0.0 and loop.right_model.moment == 0.0
+    run(loop, 0.02, rate=rate, angle=lambda t: 0.3 + rate * (t - 0.2),
+        speed=0.0, start=0.2)
+    lever_left, lever_right = ackermann_levers(0.3, loop.axle.geometry)
     # far from the centre the inner (left) wheel turns faster than the mean
-    lever_left, lever_right = ackermann_levers(loop.axle._mean_angle,
-                                               loop.axle.geometry)
     assert lever_left > 1.02 and lever_right < 0.98
-    assert lever_left + lever_right == pytest.approx(2.0, rel=1e-12)
+    assert loop.model.moment / loop.right_model.moment == pytest.approx(
+        lever_left / lever_right, rel=2e-3)
+    assert loop.model.moment < -0.1
 
 
 @pytest.mark.parametrize('kmh', [20.0, 80.0, 120.0])
