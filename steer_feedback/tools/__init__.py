@@ -30,7 +30,10 @@ live          LiveReplay: a bag into a running node over DDS
 scenario      the paper's input scenarios (Figs 7, 8) as bags
 figure_style  the figures' shared matplotlib style
 figures_at_speed  the tire at speed's figures (docs/results.md), from
-              FeedbackLoop run directly
+              FeedbackLoop run directly: what they compute and print
+figures_at_speed_plots  their plots
+figures_steering  the steering system's figures at the hand wheel
+              (parking, weave, lane change), from FeedbackLoop
 
 Command lines (each a main()): replay (offline, live, compare), scenario,
 plot (figures of outputs and of docs/results.md).

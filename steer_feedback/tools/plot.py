@@ -25,7 +25,7 @@ plot --paper fig7|fig8|fig9|wvlow -o FILE.png
     comparison with Pacejka's weighting, from the models).
 plot --paper tire|speeds|centring80|combined -o FILE.png
     The tire at speed, from FeedbackLoop with the settings as given
-    (steer_feedback.tools.figures_at_speed).
+    (steer_feedback.tools.figures_at_speed, figures_at_speed_plots).
 plot --paper parking|weave|lanechange -o FILE.png
     The steering system at the hand wheel, from FeedbackLoop with the
     settings as given (steer_feedback.tools.figures_steering).
@@ -48,7 +48,8 @@ import numpy as np
 
 from steer_feedback.model import (decay_rate, low_speed_weight,
                                   SteeringMomentModel, WeightedJagtModel)
-from steer_feedback.tools import figures_at_speed, figures_steering
+from steer_feedback.tools import figures_at_speed, figures_at_speed_plots
+from steer_feedback.tools import figures_steering
 from steer_feedback.tools import scenario as scenario_mod
 from steer_feedback.tools.bag_io import read_inputs
 from steer_feedback.tools.errors import node_settings, run_command, ToolError
@@ -448,7 +449,7 @@ def _paper_label(name):
 def paper_figure(name, settings, low_speed=V_LOW):
     """Return (figure, summary lines) for a name of PAPER."""
     if name in figures_at_speed.FIGURES:
-        return figures_at_speed.at_speed_figure(name, settings)
+        return figures_at_speed_plots.at_speed_figure(name, settings)
     if name in figures_steering.FIGURES:
         return figures_steering.steering_figure(name, settings)
     tire = settings[0]
