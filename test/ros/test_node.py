@@ -532,12 +532,15 @@ def test_diagnostics_report_inputs_loop_output_and_model(
     assert float(loop['rate target [Hz]']) == 500
     # The level follows the stated rule from the figures it reports
     # (ros/diagnostics.py loop_status: the window's rate and worst gap,
-    # against input.timeout = 0.1 s; overruns are reported, not judged).
+    # against the node's input.timeout, 5 s here; overruns are reported,
+    # not judged).
+    timeout = node.loop.config.input_timeout
+    assert timeout == 5.0
     ratio = float(loop['rate achieved [Hz]']) / 500
     gap = float(loop['worst gap between ticks [ms]']) * 1e-3
-    expected = (DiagnosticStatus.ERROR if ratio < 0.5 or gap > 0.1 else
-                DiagnosticStatus.WARN if ratio < 0.8 or gap > 0.05 else
-                DiagnosticStatus.OK)
+    expected = (DiagnosticStatus.ERROR if ratio < 0.5 or gap > timeout else
+                DiagnosticStatus.WARN if ratio < 0.8 or gap > 0.5 * timeout
+                else DiagnosticStatus.OK)
     assert statuses['steer_feedback: loop'].level == expected
     assert 0.0 < ratio < 1.2
 
