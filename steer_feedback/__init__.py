@@ -1,1 +1,5 @@
 """Steering feedback torque from the tire's contact-patch friction moment."""
+
+from steer_feedback import compiled as _compiled
+
+_compiled.select()  # before any submodule: compiled or source (compiled.py)

@@ -51,6 +51,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool, Trigger
 
+from steer_feedback import compiled
 from steer_feedback.feedback import FeedbackLoop
 from steer_feedback.messages import message_handlers
 from steer_feedback.parameters import PARAMETERS, settings_from
@@ -219,6 +220,7 @@ class SteerFeedbackNode(Node):
             f'b = {patch.half_width:.4f} m, '
             f'M_f,lim = {self.loop.model.moment_limit:.2f} N m; '
             f'loop {self._rate_hz:g} Hz, step {config.integration_step:g} s')
+        self.get_logger().info(compiled.summary())
 
     @property
     def rate_hz(self):

@@ -3,6 +3,7 @@
 
 """The ROS package: colcon build layout, package.xml, and the linters."""
 
+import importlib.util
 import os
 import select
 import shutil
@@ -105,6 +106,13 @@ def test_installed_node_starts_as_ros2_run_would(workspace):
             process.kill()
     output = ''.join(lines) + rest
     assert 'a = 0.0684 m, b = 0.0725 m, M_f,lim = 68.52 N m' in output
+    # colcon compiles the hot modules where Cython is installed
+    # (steer_feedback/compiled.py), and the installed node uses them.
+    if importlib.util.find_spec('Cython') is not None:
+        assert 'model code compiled (15 modules, Cython)' in output, output
+        assert list(site.glob('steer_feedback/model/jagt.*.so'))
+    else:
+        assert 'model code runs from source (not compiled' in output, output
     assert str(site) in subprocess.run(
         [sys.executable, '-c', 'import steer_feedback; '
          'print(steer_feedback.__file__)'], env=env, cwd='/',

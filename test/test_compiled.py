@@ -1,0 +1,128 @@
+# Copyright 2026 The steer_feedback authors
+# Licensed under the Apache License, Version 2.0; see LICENSE.
+
+"""The compiled hot modules: in use where built, equal to the source."""
+
+import importlib.machinery
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import pytest
+from steer_feedback import compiled
+from support.drive import CONFIGURATIONS, drive
+
+TEST_DIR = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(TEST_DIR)
+SUFFIX = importlib.machinery.EXTENSION_SUFFIXES[0]
+LOADED = ('import json, steer_feedback.feedback; '
+          'from steer_feedback import compiled; '
+          'print(json.dumps([compiled.loaded(), compiled.summary()]))')
+
+
+def _python(code_or_module, root=REPO, pure=False, module=False):
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([root, TEST_DIR]))
+    env.pop(compiled.PURE_VARIABLE, None)
+    if pure:
+        env[compiled.PURE_VARIABLE] = '1'
+    command = [sys.executable, '-m' if module else '-c', code_or_module]
+    return subprocess.run(command, cwd=TEST_DIR, env=env,
+                          capture_output=True, text=True, timeout=120)
+
+
+def _built():
+    if not any(compiled.extension_path(name) for name in compiled.HOT_MODULES):
+        pytest.skip('no compiled build here (make compiled)')
+    if os.environ.get(compiled.PURE_VARIABLE, '') not in ('', '0'):
+        pytest.skip(f'this run asked for source ({compiled.PURE_VARIABLE})')
+
+
+def test_the_hot_modules_exist_and_cover_one_tick():
+    for name in compiled.HOT_MODULES:
+        assert os.path.isfile(compiled.source_path(name)), name
+    # every module a tick of the axle runs through is in the list
+    run = _python(
+        'import sys, steer_feedback.feedback as f; '
+        'loop = f.FeedbackLoop(); '
+        '[(loop.on_angle(0.1, t * 1e-3), loop.on_speed(5.0, t * 1e-3), '
+        'loop.tick(t * 1e-3)) for t in range(50)]; '
+        'import json; print(json.dumps(sorted(n for n in sys.modules '
+        'if n.startswith("steer_feedback."))))',
+        pure=True)
+    assert run.returncode == 0, run.stderr
+    used = set(json.loads(run.stdout))
+    hot = set(compiled.HOT_MODULES)
+    assert hot <= used
+    assert {name for name in used - hot
+            if name.startswith(('steer_feedback.model.',
+                                'steer_feedback.feedback.'))} <= {
+        'steer_feedback.model.quantities', 'steer_feedback.model.tir_file',
+        'steer_feedback.feedback.config', 'steer_feedback.feedback.tire_files'}
+
+
+def test_pure_switch_runs_every_hot_module_from_source():
+    run = _python(LOADED, pure=True)
+    assert run.returncode == 0, run.stderr
+    loaded, summary = json.loads(run.stdout)
+    assert set(loaded) == set(compiled.HOT_MODULES)
+    assert not any(loaded.values())
+    assert summary == ('model code runs from source '
+                       '(STEER_FEEDBACK_PURE=1)')
+
+
+def test_the_build_is_in_use_where_it_exists():
+    _built()
+    assert compiled.stale_modules() == []
+    run = _python(LOADED)
+    assert run.returncode == 0, run.stderr
+    loaded, summary = json.loads(run.stdout)
+    assert all(loaded.values()), loaded
+    assert summary == (f'model code compiled '
+                       f'({len(compiled.HOT_MODULES)} modules, Cython)')
+
+
+def test_compiled_and_source_drive_alike():
+    _built()
+    run = _python('support.drive', pure=True, module=True)
+    assert run.returncode == 0, run.stderr
+    source = json.loads(run.stdout)
+    for name in CONFIGURATIONS:
+        here = drive(name)
+        assert len(here) == len(source[name]) == 400
+        # the drive reaches real torques, so agreement is not trivial
+        assert max(abs(row[0]) for row in here) > 0.5, name
+        for ours, theirs in zip(here, source[name]):
+            assert ours == pytest.approx(theirs, rel=1e-9, abs=1e-12), name
+
+
+def _copy_of_the_sources(tmp_path):
+    root = tmp_path / 'tree'
+    shutil.copytree(os.path.join(REPO, 'steer_feedback'),
+                    root / 'steer_feedback',
+                    ignore=shutil.ignore_patterns('*.so', '__pycache__'))
+    shutil.copytree(os.path.join(REPO, 'config'), root / 'config')
+    return root
+
+
+def test_a_stale_build_is_passed_over_with_a_warning(tmp_path):
+    root = _copy_of_the_sources(tmp_path)
+    source = root / 'steer_feedback' / 'model' / 'jagt.py'
+    fake = source.with_name('jagt' + SUFFIX)
+    fake.write_bytes(b'not an extension module')
+    modified = os.path.getmtime(source)
+    os.utime(fake, (modified - 60, modified - 60))  # built before an edit
+    run = _python(LOADED, root=str(root))
+    assert run.returncode == 0, run.stderr
+    loaded, summary = json.loads(run.stdout)
+    assert not any(loaded.values())
+    assert 'older than their source (steer_feedback.model.jagt' in run.stderr
+    assert summary.startswith('model code runs from source (the build is '
+                              'older than the source')
+    # A build newer than its source is what Python imports: here the
+    # broken stand-in, which shows that the fallback above is real.
+    os.utime(fake, (modified + 60, modified + 60))
+    run = _python(LOADED, root=str(root))
+    assert run.returncode != 0
+    assert 'jagt' in run.stderr
