@@ -137,7 +137,16 @@ def machine():
         'rosbags': _version('rosbags'),
         'load_average': list(os.getloadavg()),
         'git': git_revision(),
+        'cython': _version('Cython'),
+        'model_code': _model_code(),
     }
+
+
+def _model_code():
+    """Return what steer_feedback.compiled says of the code run here."""
+    import steer_feedback.feedback  # noqa: F401 (loads the hot modules)
+    from steer_feedback import compiled
+    return compiled.summary()
 
 
 def profiled_modules(with_node=False):

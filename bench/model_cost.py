@@ -182,6 +182,13 @@ def run(log=print):
     return results
 
 
-if __name__ == '__main__':  # PYTHONPATH=. python bench/model_cost.py
+def hot_ticks(repeats=1):
+    """Return {configuration: hot tick ns, median of repeats}, nothing else."""
+    return {name: tick_costs(feedback_config(name), repeats=repeats)['tick']['median']
+            for name in MODEL_CONFIGURATIONS}
+
+
+if __name__ == '__main__':  # PYTHONPATH=. python bench/model_cost.py [--ticks]
     import json
-    print(json.dumps(run(), indent=1))
+    import sys
+    print(json.dumps(hot_ticks() if '--ticks' in sys.argv[1:] else run(), indent=1))

@@ -111,13 +111,14 @@ def offline_seconds(bag_path, out_path, path='fastpath', config=None):
     return read, loop, write, len(result.stamps), result.messages
 
 
-def cli_seconds(bag_path, out_path, path='fastpath', params_file=None):
+def cli_seconds(bag_path, out_path, path='fastpath', params_file=None, env=None):
     """Wall seconds of the `replay offline` process (with a params file)."""
     override = ['--params-file', params_file] if params_file else []
     start = time.perf_counter()
     subprocess.run([sys.executable, '-m', 'steer_feedback.replay', 'offline', bag_path,
                     '-o', out_path, *override], check=True, cwd=benchlib.REPO,
-                   capture_output=True, env=dict(os.environ, **{SWITCH: PATHS[path]}))
+                   capture_output=True,
+                   env=dict(os.environ, **(env or {}), **{SWITCH: PATHS[path]}))
     return time.perf_counter() - start
 
 
