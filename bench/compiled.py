@@ -134,4 +134,4 @@ def markdown(section):
 
 if __name__ == '__main__':  # PYTHONPATH=. python bench/compiled.py
     benchlib.setup()
-    print(json.dumps(run(repeats=1), indent=1))
+    print(json.dumps(run(repeats=1, log=lambda text: print(text, file=sys.stderr)), indent=1))

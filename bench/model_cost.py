@@ -191,4 +191,4 @@ def hot_ticks(repeats=1):
 if __name__ == '__main__':  # PYTHONPATH=. python bench/model_cost.py [--ticks]
     import json
     import sys
-    print(json.dumps(hot_ticks() if '--ticks' in sys.argv[1:] else run(), indent=1))
+    print(json.dumps(hot_ticks(repeats=3) if '--ticks' in sys.argv[1:] else run(), indent=1))
