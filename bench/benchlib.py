@@ -49,8 +49,17 @@ MODEL_CONFIGURATIONS = {
 }
 
 
-def setup():
-    """Set loopback discovery, the bench's ROS domain, the repository on the path."""
+def setup(source=False):
+    """
+    Set loopback discovery, the bench's ROS domain, the repository on the path.
+
+    source: the profilers see only Python code, so the process starts again
+    with the package running from source (STEER_FEEDBACK_PURE=1, which
+    every process it starts inherits), before it imports anything more.
+    """
+    if source and os.environ.get('STEER_FEEDBACK_PURE') != '1':
+        os.environ['STEER_FEEDBACK_PURE'] = '1'
+        os.execv(sys.executable, [sys.executable] + sys.argv)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     domain = os.environ.get('BENCH_ROS_DOMAIN_ID', str(BENCH_DOMAINS[0]))
     if not domain.isdigit() or int(domain) not in BENCH_DOMAINS:

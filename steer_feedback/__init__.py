@@ -2,4 +2,4 @@
 
 from steer_feedback import compiled as _compiled
 
-_compiled.select()  # before any submodule: compiled or source (compiled.py)
+_compiled.install()  # before any submodule: compiled or source (compiled.py)

@@ -1,23 +1,34 @@
 """
-Which of the hot modules run compiled, and the switch back to source.
+Which of the hot modules run compiled, and the choice of source instead.
 
 The model and the loop are written once, in Python.  Where Cython is
 installed at build time, `setup.py` also compiles the modules that one
 tick runs through (`HOT_MODULES`) into extension modules, from the same
 sources with Python's own semantics (no annotation typing, no .pxd): each
-`foo.py` gets a `foo.<abi>.so` beside it, which Python's import prefers.
-That makes `FeedbackLoop.tick` about 1.6 times as fast (docs/performance.md);
-nothing else changes, and without Cython the package runs from source.
+`foo.py` gets a `foo.<abi>.so` beside it.  Nothing else changes, and
+without Cython the package runs from source.
 
-Source is used instead of the extension modules when
-- the environment has `STEER_FEEDBACK_PURE=1` (for coverage, line
-  profiling, debugging, and the tests that compare the two), or
-- any extension module is older than its source (an edit since the last
-  build): the whole package then runs from source, with a warning, so an
+The build is faster where the same code runs again and again with its
+caches warm (a replay, a scenario, a script of the model: the hot tick
+takes about 0.6 of its time) and slower where a tick follows a sleep, as
+in the live node at 1 kHz, whose caches go cold between ticks (about 1.3
+times the time of source; docs/performance.md, "Compiled or source").
+So each process chooses:
+- the node's executable asks for source (`prefer('source')` in
+  steer_feedback/node.py, before anything else of the package loads);
+  everything else uses the build where it exists;
+- `STEER_FEEDBACK_PURE=1` runs from source, `STEER_FEEDBACK_PURE=0` uses
+  the build, whatever the process asked for (coverage and the line
+  profiler need source; a node on a machine where the build is faster
+  live can take it);
+- an extension module older than its source (an edit since the last
+  build) makes the whole package run from source, with a warning, so an
   edit is never shadowed by a stale build.
 
-No ROS import here: `steer_feedback/__init__.py` calls `select()` before
-any submodule is imported.
+Each folder of the package gets its import finder when its first module is
+imported, with or without the extension modules as chosen then; a choice
+made later applies to modules imported later.  No ROS import here:
+`steer_feedback/__init__.py` calls `install()` before any submodule loads.
 """
 
 import importlib.machinery
@@ -41,8 +52,9 @@ HOT_MODULES = tuple(
 PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))
 _ROOT = os.path.dirname(PACKAGE_DIR)
 
-# Why source is in use, once select() has run: None (the build is used
-# where it exists), 'requested' or 'stale'.
+# What this process asked for (prefer), and, once a hot folder's finder
+# is made, why source is in use there: None, 'requested' or 'stale'.
+_preferred = 'build'
 source_reason = None
 
 
@@ -71,40 +83,63 @@ def stale_modules():
     return stale
 
 
-def _source_only_hook(path):
-    """Path hook: this package's folders, without extension modules."""
+def _use_build():
+    """Decide, now, whether a folder's finder takes the extension modules."""
+    global source_reason
+    forced = os.environ.get(PURE_VARIABLE, '')
+    if forced == '1':
+        source_reason = 'requested'
+        return False
+    stale = stale_modules()
+    if stale:
+        if source_reason != 'stale':
+            warnings.warn(
+                f'steer_feedback runs from source: {len(stale)} compiled '
+                f'module(s) are older than their source ({stale[0]}, ...); '
+                f'`make compiled` rebuilds them', RuntimeWarning, stacklevel=2)
+        source_reason = 'stale'
+        return False
+    if forced != '0' and _preferred == 'source':
+        source_reason = 'preferred'
+        return False
+    source_reason = None
+    return True
+
+
+def _finder_hook(path):
+    """Path hook: this package's folders, with the build or without."""
     folder = os.path.abspath(path)
     if folder != PACKAGE_DIR and not folder.startswith(PACKAGE_DIR + os.sep):
         raise ImportError('not a steer_feedback folder')
     machinery = importlib.machinery
-    return machinery.FileFinder(
-        folder, (machinery.SourceFileLoader, machinery.SOURCE_SUFFIXES),
-        (machinery.SourcelessFileLoader, machinery.BYTECODE_SUFFIXES))
+    loaders = [(machinery.SourceFileLoader, machinery.SOURCE_SUFFIXES),
+               (machinery.SourcelessFileLoader, machinery.BYTECODE_SUFFIXES)]
+    if folder != PACKAGE_DIR and _use_build():  # the hot modules' folders
+        loaders.insert(0, (machinery.ExtensionFileLoader,
+                           machinery.EXTENSION_SUFFIXES))
+    return machinery.FileFinder(folder, *loaders)
 
 
-def _use_source():
-    if _source_only_hook not in sys.path_hooks:
-        sys.path_hooks.insert(0, _source_only_hook)
+def _forget_finders():
     for folder in list(sys.path_importer_cache):
-        if os.path.abspath(folder).startswith(PACKAGE_DIR):
+        if os.path.abspath(folder).startswith(PACKAGE_DIR + os.sep):
             del sys.path_importer_cache[folder]
 
 
-def select():
-    """Use source instead of the build where asked or where it is stale."""
-    global source_reason
-    if os.environ.get(PURE_VARIABLE, '') not in ('', '0'):
-        source_reason = 'requested'
-    else:
-        stale = stale_modules()
-        if not stale:
-            return
-        source_reason = 'stale'
-        warnings.warn(
-            f'steer_feedback runs from source: {len(stale)} compiled '
-            f'module(s) are older than their source ({stale[0]}, ...); '
-            f'`make compiled` rebuilds them', RuntimeWarning, stacklevel=3)
-    _use_source()
+def install():
+    """Put this package's folders under the choice (package __init__)."""
+    if _finder_hook not in sys.path_hooks:
+        sys.path_hooks.insert(0, _finder_hook)
+        _forget_finders()
+
+
+def prefer(kind):
+    """Ask for 'build' or 'source' for the hot modules not imported yet."""
+    global _preferred
+    if kind not in ('build', 'source'):
+        raise ValueError(f"prefer 'build' or 'source', not {kind!r}")
+    _preferred = kind
+    _forget_finders()
 
 
 def loaded():
@@ -124,8 +159,13 @@ def summary():
         why = f'{PURE_VARIABLE}=1'
     elif source_reason == 'stale':
         why = 'the build is older than the source; `make compiled` rebuilds it'
+    elif source_reason == 'preferred' and any(
+            extension_path(name) for name in HOT_MODULES):
+        why = (f'chosen for this process, faster live; '
+               f'{PURE_VARIABLE}=0 takes the build')
     elif compiled:
         why = f'only {compiled} of {len(modules)} modules are compiled'
     else:
-        why = 'not compiled; `make compiled` or a colcon build with Cython compiles it'
+        why = ('not compiled; `make compiled` or a colcon build with Cython '
+               'compiles it')
     return f'model code runs from source ({why})'

@@ -22,7 +22,13 @@ commanded yet.  From rclpy.init on, steer_feedback.ros.main handles them.
 
 import sys
 
-from steer_feedback.ros import stop_signals  # no ROS import
+from steer_feedback import compiled
+
+# Live, each tick follows a sleep: the hot modules run faster from source
+# there (compiled.py; STEER_FEEDBACK_PURE=0 takes the build all the same).
+compiled.prefer('source')
+
+from steer_feedback.ros import stop_signals  # noqa: E402 (after the choice)
 
 
 def main(args=None):

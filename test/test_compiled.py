@@ -83,6 +83,32 @@ def test_the_build_is_in_use_where_it_exists():
                        f'({len(compiled.HOT_MODULES)} modules, Cython)')
 
 
+def test_the_node_runs_from_source_unless_told_to_take_the_build():
+    _built()
+    node_first = ('import json, steer_feedback.node, steer_feedback.ros.node; '
+                  'from steer_feedback import compiled; '
+                  'print(json.dumps([compiled.loaded(), compiled.summary()]))')
+    run = _python(node_first)
+    assert run.returncode == 0, run.stderr
+    loaded, summary = json.loads(run.stdout)
+    assert set(loaded) == set(compiled.HOT_MODULES)
+    assert not any(loaded.values())
+    assert summary == ('model code runs from source (chosen for this process, '
+                       'faster live; STEER_FEEDBACK_PURE=0 takes the build)')
+    env = dict(os.environ, PYTHONPATH=REPO, **{compiled.PURE_VARIABLE: '0'})
+    run = subprocess.run([sys.executable, '-c', node_first], env=env,
+                         cwd=TEST_DIR, capture_output=True, text=True,
+                         timeout=120)
+    assert run.returncode == 0, run.stderr
+    loaded, summary = json.loads(run.stdout)
+    assert all(loaded.values()), loaded
+
+
+def test_prefer_names_what_it_takes():
+    with pytest.raises(ValueError, match="'build' or 'source'"):
+        compiled.prefer('fast')
+
+
 def test_compiled_and_source_drive_alike():
     _built()
     run = _python('support.drive', pure=True, module=True)

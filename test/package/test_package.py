@@ -107,10 +107,19 @@ def test_installed_node_starts_as_ros2_run_would(workspace):
     output = ''.join(lines) + rest
     assert 'a = 0.0684 m, b = 0.0725 m, M_f,lim = 68.52 N m' in output
     # colcon compiles the hot modules where Cython is installed
-    # (steer_feedback/compiled.py), and the installed node uses them.
+    # (steer_feedback/compiled.py); the node runs from source, faster
+    # live, and everything else of the install takes the build.
     if importlib.util.find_spec('Cython') is not None:
-        assert 'model code compiled (15 modules, Cython)' in output, output
+        assert ('model code runs from source (chosen for this process, '
+                'faster live; STEER_FEEDBACK_PURE=0 takes the build)'
+                in output), output
         assert list(site.glob('steer_feedback/model/jagt.*.so'))
+        library = subprocess.run(
+            [sys.executable, '-c', 'import steer_feedback.feedback; '
+             'from steer_feedback import compiled; print(compiled.summary())'],
+            env=env, cwd='/', capture_output=True, text=True)
+        assert library.stdout.strip() == (
+            'model code compiled (15 modules, Cython)'), library.stderr
     else:
         assert 'model code runs from source (not compiled' in output, output
     assert str(site) in subprocess.run(
