@@ -22,14 +22,24 @@ LOADED = ('import json, steer_feedback.feedback; '
           'print(json.dumps([compiled.loaded(), compiled.summary()]))')
 
 
-def _python(code_or_module, root=REPO, pure=False, module=False):
+def _python(code_or_module, root=REPO, pure=None, module=False):
+    """Run Python in a child; pure: STEER_FEEDBACK_PURE's value, or unset."""
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([root, TEST_DIR]))
     env.pop(compiled.PURE_VARIABLE, None)
-    if pure:
-        env[compiled.PURE_VARIABLE] = '1'
+    if pure is not None:
+        env[compiled.PURE_VARIABLE] = pure
     command = [sys.executable, '-m' if module else '-c', code_or_module]
     return subprocess.run(command, cwd=TEST_DIR, env=env,
                           capture_output=True, text=True, timeout=120)
+
+
+def _loaded(code=LOADED, **options):
+    """Return compiled.loaded() and .summary() of a child, and its stderr."""
+    run = _python(code, **options)
+    assert run.returncode == 0, run.stderr
+    loaded, summary = json.loads(run.stdout)
+    assert set(loaded) == set(compiled.HOT_MODULES)
+    return loaded, summary, run.stderr
 
 
 def _built():
@@ -50,7 +60,7 @@ def test_the_hot_modules_exist_and_cover_one_tick():
         'loop.tick(t * 1e-3)) for t in range(50)]; '
         'import json; print(json.dumps(sorted(n for n in sys.modules '
         'if n.startswith("steer_feedback."))))',
-        pure=True)
+        pure='1')
     assert run.returncode == 0, run.stderr
     used = set(json.loads(run.stdout))
     hot = set(compiled.HOT_MODULES)
@@ -63,10 +73,7 @@ def test_the_hot_modules_exist_and_cover_one_tick():
 
 
 def test_pure_switch_runs_every_hot_module_from_source():
-    run = _python(LOADED, pure=True)
-    assert run.returncode == 0, run.stderr
-    loaded, summary = json.loads(run.stdout)
-    assert set(loaded) == set(compiled.HOT_MODULES)
+    loaded, summary, _ = _loaded(pure='1')
     assert not any(loaded.values())
     assert summary == ('model code runs from source '
                        '(STEER_FEEDBACK_PURE=1)')
@@ -75,32 +82,24 @@ def test_pure_switch_runs_every_hot_module_from_source():
 def test_the_build_is_in_use_where_it_exists():
     _built()
     assert compiled.stale_modules() == []
-    run = _python(LOADED)
-    assert run.returncode == 0, run.stderr
-    loaded, summary = json.loads(run.stdout)
+    loaded, summary, _ = _loaded()
     assert all(loaded.values()), loaded
     assert summary == (f'model code compiled '
                        f'({len(compiled.HOT_MODULES)} modules, Cython)')
 
 
+NODE_FIRST = ('import json, steer_feedback.node, steer_feedback.ros.node; '
+              'from steer_feedback import compiled; '
+              'print(json.dumps([compiled.loaded(), compiled.summary()]))')
+
+
 def test_the_node_runs_from_source_unless_told_to_take_the_build():
     _built()
-    node_first = ('import json, steer_feedback.node, steer_feedback.ros.node; '
-                  'from steer_feedback import compiled; '
-                  'print(json.dumps([compiled.loaded(), compiled.summary()]))')
-    run = _python(node_first)
-    assert run.returncode == 0, run.stderr
-    loaded, summary = json.loads(run.stdout)
-    assert set(loaded) == set(compiled.HOT_MODULES)
+    loaded, summary, _ = _loaded(NODE_FIRST)
     assert not any(loaded.values())
     assert summary == ('model code runs from source (chosen for this process, '
                        'faster live; STEER_FEEDBACK_PURE=0 takes the build)')
-    env = dict(os.environ, PYTHONPATH=REPO, **{compiled.PURE_VARIABLE: '0'})
-    run = subprocess.run([sys.executable, '-c', node_first], env=env,
-                         cwd=TEST_DIR, capture_output=True, text=True,
-                         timeout=120)
-    assert run.returncode == 0, run.stderr
-    loaded, summary = json.loads(run.stdout)
+    loaded, _, _ = _loaded(NODE_FIRST, pure='0')
     assert all(loaded.values()), loaded
 
 
@@ -111,7 +110,7 @@ def test_prefer_names_what_it_takes():
 
 def test_compiled_and_source_drive_alike():
     _built()
-    run = _python('support.drive', pure=True, module=True)
+    run = _python('support.drive', pure='1', module=True)
     assert run.returncode == 0, run.stderr
     source = json.loads(run.stdout)
     for name in CONFIGURATIONS:
@@ -139,11 +138,9 @@ def test_a_stale_build_is_passed_over_with_a_warning(tmp_path):
     fake.write_bytes(b'not an extension module')
     modified = os.path.getmtime(source)
     os.utime(fake, (modified - 60, modified - 60))  # built before an edit
-    run = _python(LOADED, root=str(root))
-    assert run.returncode == 0, run.stderr
-    loaded, summary = json.loads(run.stdout)
+    loaded, summary, stderr = _loaded(root=str(root))
     assert not any(loaded.values())
-    assert 'older than their source (steer_feedback.model.jagt' in run.stderr
+    assert 'older than their source (steer_feedback.model.jagt' in stderr
     assert summary.startswith('model code runs from source (the build is '
                               'older than the source')
     # A build newer than its source is what Python imports: here the
