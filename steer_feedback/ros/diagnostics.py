@@ -88,6 +88,32 @@ def _topic(name):
     return INPUT_TOPICS.get(name, name)
 
 
+# The quantity (FeedbackLoop.sources) that each input of the loop carries.
+INPUT_QUANTITIES = {ANGLE: 'steer', RATE: 'steer', SPEED: 'speed'}
+
+
+def stale_topics(loop, names, tick_time):
+    """
+    Return the topics of the stale inputs `names`, once each.
+
+    An input fed by another source than its Float64 topic (the steer angle
+    and rate from steering/joint_states, the speed from the odometry or
+    the twist) is named by the topic of the source in use at tick_time.
+    """
+    in_use = {} if tick_time is None else {
+        quantity: status.in_use
+        for quantity, status in loop.sources(tick_time).items()}
+    topics = []
+    for name in sorted(names):
+        quantity = INPUT_QUANTITIES.get(name)
+        topic = SOURCE_TOPICS.get((quantity, in_use.get(quantity)))
+        if topic is None or in_use.get(quantity) == 'topic':
+            topic = _topic(name)
+        if topic not in topics:
+            topics.append(topic)
+    return topics
+
+
 def waiting_inputs(loop):
     """Return the topics the model needs that have had no message yet."""
     return [_topic(name) for name in loop.last.stale
@@ -127,7 +153,7 @@ def inputs_status(loop, counts, window, tick_time, new_rejections,
         return _level(status, WARN, 'waiting for the first message on '
                       + ', '.join(waiting) + '; output zero')
     if window.stale_ticks:
-        stale = ', '.join(_topic(name) for name in sorted(window.stale))
+        stale = ', '.join(stale_topics(loop, window.stale, tick_time))
         return _level(status, ERROR, f'stale in {window.stale_ticks} of '
                       f'{window.ticks} ticks ({stale}); output faded')
     if not window.ticks and input_quiet > timeout:

@@ -1,0 +1,56 @@
+# Copyright 2026 The steer_feedback authors
+# Licensed under the Apache License, Version 2.0; see LICENSE.
+
+"""The status builders of ros/diagnostics.py on a FeedbackLoop, no DDS."""
+
+from diagnostic_msgs.msg import DiagnosticStatus
+from steer_feedback.feedback import FeedbackLoop
+from steer_feedback.ros.diagnostics import inputs_status, stale_topics
+from steer_feedback.ros.loop_statistics import LoopWindow
+
+STEP = 1e-3
+
+
+def _stale_rate(feed_steer):
+    """Return a loop fed for 0.2 s, then with the steer silent for 0.2 s."""
+    loop = FeedbackLoop()
+    for k in range(400):
+        now = k * STEP
+        if k < 200:
+            feed_steer(loop, now)
+        loop.on_speed(5.0, now)
+        result = loop.tick(now)
+    assert 'rate' in result.stale
+    return loop, 399 * STEP
+
+
+def _window(stale):
+    return LoopWindow(ticks=1000, elapsed=1.0, rate=1000.0, worst_gap=0.002,
+                      work_max=0.0002, overruns=0, stale_ticks=100,
+                      starting_ticks=0, stale=stale)
+
+
+def test_a_stale_steering_joint_is_named_by_its_topic():
+    loop, now = _stale_rate(
+        lambda loop, t: loop.on_steering_joint(0.01 * t, 0.01, t))
+    assert stale_topics(loop, ('angle', 'rate'), now) == [
+        'steering/joint_states']
+    status = inputs_status(loop, {}, _window({'rate': 100}), now, 0, 0.0,
+                           0.1)
+    assert status.level == DiagnosticStatus.ERROR
+    assert status.message == ('stale in 100 of 1000 ticks '
+                              '(steering/joint_states); output faded')
+
+
+def test_stale_float64_inputs_keep_their_own_topics():
+    def feed(loop, t):
+        loop.on_angle(0.01 * t, t)
+        loop.on_rate(0.01, t)
+    loop, now = _stale_rate(feed)
+    assert stale_topics(loop, ('rate', 'angle'), now) == [
+        'steering/angle', 'steering/rate']
+    status = inputs_status(loop, {}, _window({'rate': 100}), now, 0, 0.0,
+                           0.1)
+    assert '(steering/rate)' in status.message
+    # before any tick, no source is known: the inputs' own topics
+    assert stale_topics(loop, ('speed',), None) == ['wheel/speed']
