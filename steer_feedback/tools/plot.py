@@ -417,16 +417,25 @@ def release(speed, tire=None, low_speed=V_LOW, step=1e-3, steer=0.5,
 
 
 # -- the paper's figures -------------------------------------------------
+# output.gain for the paper's figures: the road wheel's moment as a hand
+# wheel feels it through a steering ratio of about 10 (test/support/
+# paper.yaml takes the same).
+PAPER_GAIN = 0.1
+
+
 def paper_runs(names, settings, work=None):
     """
     Write the scenarios' bags and replay them offline, as the CLIs do.
 
     The loop runs the paper's model alone (model.aligning false, one tire:
     model.steering_system false), whatever the settings say: these are the
-    paper's figures.
+    paper's figures.  Its torque is the road wheel's moment, so the output
+    takes PAPER_GAIN, a hand wheel's share of it, in place of the shipped
+    feel scale (output.gain 1.0 applies to the hand-wheel torque).
     """
     tire, config, rate_hz = settings
-    config = replace(config, aligning=False, steering_system=False)
+    config = replace(config, aligning=False, steering_system=False,
+                     gain=PAPER_GAIN)
     runs = []
     with tempfile.TemporaryDirectory(dir=work) as tmp:
         for name in names:

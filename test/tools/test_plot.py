@@ -124,6 +124,22 @@ def test_plot_paper_figure(tmp_path, capsys):
     assert png_size(tmp_path / 'f9.png')[0] >= 600
 
 
+def test_paper_figures_feel_a_tenth_of_the_road_wheel_moment(tmp_path):
+    from steer_feedback.tools.errors import node_settings
+    tire, config, rate_hz = node_settings()
+    assert config.gain == 1.0  # the shipped feel scale at the hand wheel
+    (run,) = plot.paper_runs(['fig8'], (tire, config, rate_hz),
+                             work=tmp_path)
+    t, moment = run.moment
+    torque = np.interp(t, *run.torque)
+    # 2.6-4.4 s: steering at 10 km/h, |M| under 16 N m, well inside the
+    # 5 N m limit and the slew rate at a tenth
+    window = (t > 2.6) & (t < 4.4)
+    assert 5.0 < np.max(np.abs(moment[window])) < 20.0
+    np.testing.assert_allclose(torque[window], plot.PAPER_GAIN
+                               * moment[window], atol=0.02)
+
+
 def test_an_input_bag_without_outputs_is_one_line(scenario_bags, tmp_path,
                                                   capsys):
     assert plot.main([str(scenario_bags['fig7-0kmh']), '-o',
