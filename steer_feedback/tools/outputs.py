@@ -19,7 +19,8 @@ An output bag holds the inputs as they were fed (under the node's names,
 the JointState, Odometry and TwistStamped messages byte for byte) and the
 node's outputs: the Float64 topics (steering/feedback_torque,
 steering/feedback_effort, ...) and the tires' WrenchStamped; a CSV
-(offline replays only) one row per tick.  Both read back as {topic:
+(offline replays only) one row per tick, with the inputs as the tick used
+them and the Float64 outputs.  Both read back as {topic:
 (stamps [ns], values)}, the Float64 topics only.
 """
 
@@ -32,15 +33,25 @@ from steer_feedback.tools.bag_io import WRENCH, wrench_cdr
 from steer_feedback.tools.errors import ToolError
 from steer_feedback.tools.offline import TICK_RATE_SOURCES
 from steer_feedback.tools.topic_map import INPUTS, MESSAGE_INPUTS, OUTPUTS
-from steer_feedback.topics import ANGLE_TOPIC, MOMENT_TOPIC, RATE_TOPIC
+from steer_feedback.topics import ANGLE_TOPIC, EFFORT_TOPIC
+from steer_feedback.topics import LATERAL_FORCE_TOPIC, MOMENT_TOPIC
+from steer_feedback.topics import RATE_TOPIC, ROAD_WHEEL_MOMENT_TOPIC
 from steer_feedback.topics import SPEED_TOPIC, TORQUE_TOPIC
 
-CSV_COLUMNS = ('stamp_ns', 'time_s', 'steer_angle_rad', 'steer_rate_rad_s',
-               'speed_m_s', 'contact_patch_moment_nm', 'feedback_torque_nm',
-               'fade', 'rate_source')
-# The CSV columns read back as topics: the inputs as the ticks used them.
+# The columns of the first CSVs, which still read back; the Float64
+# outputs of the tire at speed and the steering system came after them.
+CSV_COLUMNS_BEFORE = ('stamp_ns', 'time_s', 'steer_angle_rad',
+                      'steer_rate_rad_s', 'speed_m_s',
+                      'contact_patch_moment_nm', 'feedback_torque_nm',
+                      'fade', 'rate_source')
+CSV_COLUMNS = CSV_COLUMNS_BEFORE + ('road_wheel_moment_nm', 'lateral_force_n',
+                                    'feedback_effort')
+_TEXT_COLUMN = CSV_COLUMNS.index('rate_source')
+# The CSV columns read back as topics: the inputs as the ticks used them,
+# and the node's Float64 outputs.
 _CSV_TOPICS = {ANGLE_TOPIC: 2, RATE_TOPIC: 3, SPEED_TOPIC: 4,
-               MOMENT_TOPIC: 5, TORQUE_TOPIC: 6}
+               MOMENT_TOPIC: 5, TORQUE_TOPIC: 6, ROAD_WHEEL_MOMENT_TOPIC: 9,
+               LATERAL_FORCE_TOPIC: 10, EFFORT_TOPIC: 11}
 
 
 def input_series(contents, until=None):
@@ -112,15 +123,16 @@ def write_csv(path, result):
                result.angle.tolist(), result.steer_rate.tolist(),
                result.speed.tolist(), result.moment.tolist(),
                result.torque.tolist(), result.fade.tolist(),
-               result.rate_source.tolist())
+               result.rate_source.tolist(), result.road_wheel_moment.tolist(),
+               result.lateral_force.tolist(), result.effort.tolist())
     tmp = Path(str(path) + '.part')
     try:
         with open(tmp, 'w', encoding='utf-8') as out:
             out.write(','.join(CSV_COLUMNS) + '\n')
             out.writelines(
                 f'{s},{t:.9f},{a!r},{r!r},{v!r},{m!r},{q!r},{f!r},'
-                f'{TICK_RATE_SOURCES[c]}\n'
-                for s, t, a, r, v, m, q, f, c in rows)
+                f'{TICK_RATE_SOURCES[c]},{w!r},{y!r},{e!r}\n'
+                for s, t, a, r, v, m, q, f, c, w, y, e in rows)
         os.replace(tmp, path)
     except OSError as error:
         tmp.unlink(missing_ok=True)
@@ -154,7 +166,7 @@ def _read_csv(path):
             lines = stream.read().splitlines()
     except OSError as error:
         raise ToolError(f'{path}: {error.strerror}') from None
-    if header != list(CSV_COLUMNS):
+    if header not in (list(CSV_COLUMNS), list(CSV_COLUMNS_BEFORE)):
         raise ToolError(f'{path}: not a replay CSV (expected the columns '
                         f'{",".join(CSV_COLUMNS)})')
     try:
@@ -162,7 +174,8 @@ def _read_csv(path):
         stamps = np.array([int(line.split(',', 1)[0]) for line in lines],
                           dtype=np.int64)
         table = np.loadtxt(lines, delimiter=',', ndmin=2, dtype=float,
-                           usecols=range(len(CSV_COLUMNS) - 1))
+                           usecols=[i for i in range(len(header))
+                                    if i != _TEXT_COLUMN])
     except ValueError as error:
         raise ToolError(f'{path}: malformed CSV: {error}') from None
     if not len(table):
@@ -170,7 +183,9 @@ def _read_csv(path):
     start = int(stamps[0] - round(table[0, 1] * 1e9))
     series = {}
     for topic, index in _CSV_TOPICS.items():
-        values = table[:, index]
+        if index >= len(header):
+            continue  # a CSV from before that column
+        values = table[:, index if index < _TEXT_COLUMN else index - 1]
         ok = np.isfinite(values)
         series[topic] = (stamps[ok], values[ok])
     return series, start

@@ -22,9 +22,10 @@ import numpy as np
 import pytest
 from steer_feedback.tools import replay
 from steer_feedback.tools.bag_io import read_topics
-from steer_feedback.tools.outputs import CSV_COLUMNS, read_outputs
+from steer_feedback.tools.outputs import CSV_COLUMNS, CSV_COLUMNS_BEFORE
+from steer_feedback.tools.outputs import read_outputs
 from steer_feedback.tools.topic_map import INPUTS
-from steer_feedback.topics import MOMENT_TOPIC, TORQUE_TOPIC
+from steer_feedback.topics import EFFORT_TOPIC, MOMENT_TOPIC, TORQUE_TOPIC
 from support import PAPER_PARAMS, REPO
 from support.bags import node_topics, START, write_raw
 
@@ -77,6 +78,27 @@ def test_the_csv_reads_back_as_the_replay(offline_outputs, replays):
     np.testing.assert_array_equal(series[MOMENT_TOPIC][0], result.stamps)
     # repr() of a double reads back as the same double.
     np.testing.assert_array_equal(series[MOMENT_TOPIC][1], result.moment)
+    # every Float64 output of the node is a column, read back exactly
+    for topic, (stamps, values) in result.outputs().items():
+        np.testing.assert_array_equal(series[topic][0], stamps)
+        np.testing.assert_array_equal(series[topic][1], values)
+    assert np.any(result.effort != 0.0)
+
+
+def test_a_csv_of_the_first_columns_still_reads_back(offline_outputs,
+                                                     tmp_path):
+    lines = offline_outputs[1].read_text().splitlines()
+    width = len(CSV_COLUMNS_BEFORE)
+    old = tmp_path / 'before.csv'
+    old.write_text('\n'.join(','.join(line.split(',')[:width])
+                             for line in lines) + '\n')
+    assert lines[0].split(',')[:width] == list(CSV_COLUMNS_BEFORE)
+    series, start = read_outputs(old)
+    now, _ = read_outputs(offline_outputs[1])
+    assert start == START
+    for topic in (MOMENT_TOPIC, TORQUE_TOPIC):
+        np.testing.assert_array_equal(series[topic][1], now[topic][1])
+    assert EFFORT_TOPIC in now and EFFORT_TOPIC not in series
 
 
 def test_replay_is_deterministic(scenario_bags, tmp_path):
