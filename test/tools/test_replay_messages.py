@@ -13,6 +13,8 @@ frames, with the input messages copied byte for byte.
 """
 
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -20,9 +22,13 @@ from steer_feedback.feedback import FeedbackLoop
 from steer_feedback.parameters import settings_from
 from steer_feedback.tools import replay
 from steer_feedback.tools.bag_io import read_inputs, read_topics, WRENCH
+from steer_feedback.tools.errors import node_settings
 from steer_feedback.tools.offline import replay as offline_replay
 from steer_feedback.tools.outputs import read_outputs
+from support import PARAMS, REPO
 from support.bags import START, typestore, write_raw
+from support.dds import start_node, stop_node
+import yaml
 
 STEP = 10 ** 6  # ns, 1 kHz
 COUNT = 600
@@ -155,3 +161,62 @@ def test_replay_offline_writes_the_effort_and_the_wrenches(
     # and the output is read back as an input bag, messages and all
     again = read_topics(output, ['steering/joint_states'])
     assert len(again.messages['steering/joint_states'].messages) == COUNT
+
+
+def test_replay_live_feeds_the_messages_to_the_node(vehicle_bag, tmp_path):
+    """The same bag over real DDS, in lockstep with a 1 kHz /clock."""
+    for attempt in range(2):  # once more if DDS lost an input
+        output = tmp_path / f'live{attempt}'
+        node = start_node('-p', 'use_sim_time:=true', params=PARAMS)
+        try:
+            done = subprocess.run(
+                [sys.executable, '-m', 'steer_feedback.replay', 'live',
+                 str(vehicle_bag), '-o', str(output), '--wait', '30',
+                 '--clock', '--clock-hz', '1000', '--lockstep'],
+                cwd=REPO, capture_output=True, text=True, timeout=120)
+        finally:
+            code, log = stop_node(node)
+        assert done.returncode == 0, done.stdout + done.stderr + log
+        assert 'Traceback' not in done.stderr + log
+        meta = yaml.safe_load((output / 'metadata.yaml').read_text())
+        lost = int(meta['rosbag2_bagfile_information']['custom_data'][
+            'steer_feedback.inputs_lost'])
+        if not lost:
+            break
+    # a machine that loses messages twice running: judge as real time
+    share = 0.05 if lost else 1e-6
+    live, _ = read_outputs(output)
+    offline = offline_replay(read_inputs(vehicle_bag),
+                             *node_settings(PARAMS))
+    # The node ticked at the clock's times, on the bag's messages.
+    stamps, torque = live['steering/feedback_torque']
+    index = np.searchsorted(offline.stamps, stamps)
+    inside = index < len(offline.stamps)  # the stop's fade comes after
+    assert inside.sum() >= 0.95 * COUNT
+    stamps, torque, index = stamps[inside], torque[inside], index[inside]
+    assert np.array_equal(offline.stamps[index], stamps)
+    # Once the output has faded in (0.3 s on), the node's torque and
+    # effort are the offline replay's.  Before, the node's start-up
+    # differs by about one odometry period (its fade-in starts 10 ms
+    # later) and its road-wheel moment by up to 1.4 % of the peak
+    # (docs/replay.md, "Message inputs live").
+    after = stamps >= offline.stamps[0] + 300 * STEP
+    after &= stamps < offline.stamps[-1]  # the stop fades at the last time
+    peak = np.max(np.abs(offline.torque))
+    assert peak > 1.0 and after.sum() > 250
+    np.testing.assert_allclose(torque[after], offline.torque[index][after],
+                               rtol=0, atol=share * peak)
+    moment_stamps, moment = live['steering/road_wheel_moment']
+    moment_index = np.searchsorted(offline.stamps, moment_stamps)
+    keep = moment_index < len(offline.stamps)
+    expected = offline.road_wheel_moment[moment_index[keep]]
+    np.testing.assert_allclose(moment[keep], expected, rtol=0,
+                               atol=max(share, 0.02)
+                               * np.max(np.abs(expected)))
+    effort_stamps, effort = live['steering/feedback_effort']
+    late = effort_stamps >= offline.stamps[0] + 300 * STEP
+    late &= effort_stamps < offline.stamps[-1]
+    np.testing.assert_allclose(
+        effort[late],
+        offline.effort[np.searchsorted(offline.stamps, effort_stamps[late])],
+        rtol=0, atol=share)
