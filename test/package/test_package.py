@@ -90,21 +90,23 @@ def test_installed_node_starts_as_ros2_run_would(workspace):
         [str(workspace / 'lib' / 'steer_feedback' / 'node'), '--ros-args',
          '--params-file', str(params)], cwd='/', env=env,
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    lines = []
+    # Read the pipe's file descriptor itself: communicate() below reads it
+    # too, and would not see what a buffered readline() had taken from it.
+    head = b''
     try:
         deadline = time.monotonic() + 30
-        while time.monotonic() < deadline:
+        while time.monotonic() < deadline and b'M_f,lim' not in head:
             ready, _, _ = select.select([process.stdout], [], [], 1.0)
-            line = process.stdout.readline() if ready else ''
-            lines.append(line)
-            if 'M_f,lim' in line or process.poll() is not None:
-                break
+            chunk = os.read(process.stdout.fileno(), 65536) if ready else b''
+            head += chunk
+            if ready and not chunk:
+                break  # the node exited
         process.send_signal(signal.SIGINT)
         rest, _ = process.communicate(timeout=20)
     finally:
         if process.poll() is None:
             process.kill()
-    output = ''.join(lines) + rest
+    output = head.decode() + rest
     assert 'a = 0.0684 m, b = 0.0725 m, M_f,lim = 68.52 N m' in output
     # colcon compiles the hot modules where Cython is installed
     # (steer_feedback/compiled.py); the node runs from source, faster
