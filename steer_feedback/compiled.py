@@ -9,8 +9,8 @@ sources with Python's own semantics (no annotation typing, no .pxd): each
 without Cython the package runs from source.
 
 The build is faster where the same code runs again and again with its
-caches warm (a replay, a scenario, a script of the model: the hot tick
-takes about 0.6 of its time) and slower where a tick follows a sleep, as
+caches warm (a replay, a scenario, a script of the model: the axle's hot
+tick takes about 0.65 of its time from source) and slower where a tick follows a sleep, as
 in the live node at 1 kHz, whose caches go cold between ticks (about 1.3
 times the time of source; docs/performance.md, "Compiled or source").
 So each process chooses:
