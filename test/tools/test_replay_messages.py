@@ -198,8 +198,8 @@ def test_replay_live_feeds_the_messages_to_the_node(vehicle_bag, tmp_path):
     # Once the output has faded in (0.3 s on), the node's torque and
     # effort are the offline replay's.  Before, the node's start-up
     # differs by about one odometry period (its fade-in starts 10 ms
-    # later) and its road-wheel moment by up to 1.4 % of the peak
-    # (docs/replay.md, "Message inputs live").
+    # later) and its road-wheel moment by up to 1.4 % of the peak in the
+    # first 0.1 s (docs/replay.md, "Message inputs live").
     after = stamps >= offline.stamps[0] + 300 * STEP
     after &= stamps < offline.stamps[-1]  # the stop fades at the last time
     peak = np.max(np.abs(offline.torque))
@@ -209,10 +209,15 @@ def test_replay_live_feeds_the_messages_to_the_node(vehicle_bag, tmp_path):
     moment_stamps, moment = live['steering/road_wheel_moment']
     moment_index = np.searchsorted(offline.stamps, moment_stamps)
     keep = moment_index < len(offline.stamps)
+    moment, moment_stamps = moment[keep], moment_stamps[keep]
     expected = offline.road_wheel_moment[moment_index[keep]]
-    np.testing.assert_allclose(moment[keep], expected, rtol=0,
-                               atol=max(share, 0.02)
-                               * np.max(np.abs(expected)))
+    moment_peak = np.max(np.abs(expected))
+    settled = moment_stamps >= offline.stamps[0] + 300 * STEP
+    np.testing.assert_allclose(moment[settled], expected[settled], rtol=0,
+                               atol=share * moment_peak)
+    # the start-up (1.4 % seen): a wrong unit, sign or input is 100 % off
+    np.testing.assert_allclose(moment, expected, rtol=0,
+                               atol=0.1 * moment_peak)
     effort_stamps, effort = live['steering/feedback_effort']
     late = effort_stamps >= offline.stamps[0] + 300 * STEP
     late &= effort_stamps < offline.stamps[-1]
