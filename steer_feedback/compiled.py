@@ -52,8 +52,13 @@ HOT_MODULES = tuple(
 PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))
 _ROOT = os.path.dirname(PACKAGE_DIR)
 
+# The folders that hold HOT_MODULES: only their finders take the build.
+HOT_FOLDERS = frozenset(os.path.join(_ROOT, *name.split('.')[:-1])
+                        for name in HOT_MODULES)
+
 # What this process asked for (prefer), and, once a hot folder's finder
-# is made, why source is in use there: None, 'requested' or 'stale'.
+# is made, why source is in use there: None (the build is used),
+# 'requested', 'stale' or 'preferred'.
 _preferred = 'build'
 source_reason = None
 
@@ -114,7 +119,7 @@ def _finder_hook(path):
     machinery = importlib.machinery
     loaders = [(machinery.SourceFileLoader, machinery.SOURCE_SUFFIXES),
                (machinery.SourcelessFileLoader, machinery.BYTECODE_SUFFIXES)]
-    if folder != PACKAGE_DIR and _use_build():  # the hot modules' folders
+    if folder in HOT_FOLDERS and _use_build():
         loaders.insert(0, (machinery.ExtensionFileLoader,
                            machinery.EXTENSION_SUFFIXES))
     return machinery.FileFinder(folder, *loaders)

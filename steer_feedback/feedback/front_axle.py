@@ -58,10 +58,10 @@ from dataclasses import replace
 import math
 from typing import NamedTuple
 
-from steer_feedback.feedback.road_wheel import (STEER_ANGLE_LIMIT,
+from steer_feedback.feedback.road_wheel import (configure_vehicle,
+                                                STEER_ANGLE_LIMIT,
                                                 step_vehicle,
-                                                taken_over_state,
-                                                VehicleTire)
+                                                taken_over_state)
 from steer_feedback.model import (advance_transient_slip, axle_kinematics,
                                   combined_limit_scale, low_speed_scale,
                                   steering_axis_moment, SteeringSystem,
@@ -177,17 +177,10 @@ class FrontAxle:
         evaluator = front.at_load(load, pressure)
         self._friction = evaluator.friction_coefficient
         self._vxlow = evaluator.vxlow
-        self.relaxation_length = float(
-            config.relaxation_length
-            or front.relaxation_length(load, pressure)
-            or front.unloaded_radius)
-        vehicle_tires = VehicleTire(front), VehicleTire(config.rear_tire)
-        if self._vehicle is None:
-            self._vehicle = VehicleModel(*vehicle_tires, config.vehicle)
-        else:
-            self._vehicle.configure(*vehicle_tires, config.vehicle)
-        self._vehicle_tires = vehicle_tires
-        self._slip_limit = math.tan(config.vehicle.slip_angle_limit)
+        settings = configure_vehicle(self._vehicle, config, load, pressure)
+        self._vehicle, self._vehicle_tires = settings.vehicle, settings.tires
+        self.relaxation_length = settings.relaxation_length
+        self._slip_limit = settings.slip_limit
         self._slips = [max(-self._slip_limit, min(self._slip_limit, s))
                        for s in self._slips]
         self._a = config.front_axle_distance

@@ -62,6 +62,7 @@ stage, once a tick (docs/model.md, "Road feel at every speed"):
 """
 
 import math
+from typing import NamedTuple
 
 from steer_feedback.model import (advance_transient_slip,
                                   combined_limit_scale, low_speed_scale,
@@ -105,6 +106,37 @@ class VehicleTire:
 
     def relaxation_length(self, vertical_load):
         return self._tire.relaxation_length(vertical_load)
+
+
+class VehicleSettings(NamedTuple):
+    """What a stage takes from new settings for its slip and vehicle."""
+
+    vehicle: VehicleModel  # the one given, reconfigured, or a new one
+    tires: tuple  # its (front, rear) VehicleTire
+    relaxation_length: float  # m, of the steered tires' slip
+    slip_limit: float  # tan of config.vehicle.slip_angle_limit
+
+
+def configure_vehicle(vehicle, config, load, pressure):
+    """
+    Return the VehicleSettings of a stage for config (FeedbackConfig).
+
+    vehicle: the stage's VehicleModel, reconfigured in place so that its
+    state carries over, or None for a new one.  The relaxation length is
+    config.relaxation_length, else the front tire's at the load and
+    pressure, else its unloaded radius.
+    """
+    front = config.front_tire
+    tires = VehicleTire(front), VehicleTire(config.rear_tire)
+    if vehicle is None:
+        vehicle = VehicleModel(*tires, config.vehicle)
+    else:
+        vehicle.configure(*tires, config.vehicle)
+    sigma = (config.relaxation_length
+             or front.relaxation_length(load, pressure)
+             or front.unloaded_radius)
+    return VehicleSettings(vehicle, tires, float(sigma),
+                           math.tan(config.vehicle.slip_angle_limit))
 
 
 def step_vehicle(vehicle, tires, steer_angle, speed, dt, substeps):
@@ -167,20 +199,13 @@ class RoadWheel:
         front = config.front_tire
         load, pressure = tire.vertical_load, tire.pressure
         evaluator = front.at_load(load, pressure)
-        sigma = (config.relaxation_length
-                 or front.relaxation_length(load, pressure)
-                 or front.unloaded_radius)
-        vehicle_tires = VehicleTire(front), VehicleTire(config.rear_tire)
-        if self._vehicle is None:
-            self._vehicle = VehicleModel(*vehicle_tires, config.vehicle)
-        else:
-            self._vehicle.configure(*vehicle_tires, config.vehicle)
-        self._vehicle_tires = vehicle_tires
+        settings = configure_vehicle(self._vehicle, config, load, pressure)
+        self._vehicle, self._vehicle_tires = settings.vehicle, settings.tires
         self._evaluator, self._load = evaluator, load
         self._friction = evaluator.friction_coefficient
         self._vxlow = evaluator.vxlow
-        self.relaxation_length = float(sigma)
-        self._slip_limit = math.tan(config.vehicle.slip_angle_limit)
+        self.relaxation_length = settings.relaxation_length
+        self._slip_limit = settings.slip_limit
         self._slip = max(-self._slip_limit, min(self._slip_limit, self._slip))
         self._a = config.front_axle_distance
         self._b = config.rear_axle_distance

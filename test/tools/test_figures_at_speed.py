@@ -23,10 +23,7 @@ from steer_feedback.tools import plot
 from steer_feedback.tools.offline import replay
 from steer_feedback.tools.units import MPS_PER_KMH, RAD_PER_DEG
 from support import REPO
-from support.figures import run_paper_figures
-
-RESULTS = os.path.join(REPO, 'docs', 'results.md')
-NUMBER = re.compile(r'[-+]?\d+(?:\.\d+)?')
+from support.figures import NUMBER, results_section, run_paper_figures
 
 
 @pytest.fixture(scope='module')
@@ -63,12 +60,7 @@ def test_make_figures_builds_every_paper_figure():
 # -- docs/results.md states what the code computes --------------------------
 def _section(name):
     """Return the '## ' section of docs/results.md with the command."""
-    text = open(RESULTS).read().replace('\u2212', '-')  # minus sign
-    command = f'plot --paper {name} -o docs/figures/{name}.png'
-    for part in re.split(r'^## ', text, flags=re.M):
-        if command in part:
-            return part
-    raise AssertionError(f'docs/results.md has no section with {command}')
+    return results_section(name)
 
 
 def _numbers(text):

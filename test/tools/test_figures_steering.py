@@ -11,8 +11,6 @@ the figures are checked against hand calculations of the steering system
 """
 
 import math
-import os
-import re
 
 import matplotlib.image
 import numpy as np
@@ -20,11 +18,7 @@ import pytest
 from steer_feedback.feedback import FeedbackLoop
 from steer_feedback.tools import figures_steering as fs
 from steer_feedback.tools.units import RAD_PER_DEG
-from support import REPO
-from support.figures import run_paper_figures
-
-RESULTS = os.path.join(REPO, 'docs', 'results.md')
-NUMBER = re.compile(r'[-+]?\d+(?:\.\d+)?')
+from support.figures import NUMBER, results_section, run_paper_figures
 
 
 @pytest.fixture(scope='module')
@@ -61,17 +55,13 @@ def test_each_figure_command_writes_a_drawn_png(printed, name):
 
 def _table(name):
     """Return {first cell: numbers} of the table under the command."""
-    text = open(RESULTS).read().replace('\u2212', '-')
-    command = f'plot --paper {name} -o docs/figures/{name}.png'
-    for part in re.split(r'^## |^### ', text, flags=re.M):
-        if command in part:
-            rows = {}
-            for line in part.splitlines():
-                if line.startswith('|'):
-                    cells = [c.strip() for c in line.strip('|').split('|')]
-                    rows[cells[0]] = NUMBER.findall(' '.join(cells[1:]))
-            return rows, part
-    raise AssertionError(f'docs/results.md has no section with {command}')
+    part = results_section(name, r'^## |^### ')
+    rows = {}
+    for line in part.splitlines():
+        if line.startswith('|'):
+            cells = [c.strip() for c in line.strip('|').split('|')]
+            rows[cells[0]] = NUMBER.findall(' '.join(cells[1:]))
+    return rows, part
 
 
 @pytest.mark.parametrize('name', fs.FIGURES)
