@@ -163,6 +163,24 @@ def test_replay_offline_writes_the_effort_and_the_wrenches(
     assert len(again.messages['steering/joint_states'].messages) == COUNT
 
 
+def settled_agree(live, offline, share, peak):
+    """
+    Hold the live replay to the offline one, tick by tick, once settled.
+
+    The node's tick takes the inputs DDS has delivered by then, and DDS
+    keeps no order between the inputs' topics and /clock: on a loaded
+    machine an input reaches the node after the /clock message of its
+    instant (lockstep's 1 ms pause is not a guarantee) and counts a tick
+    late.  At most 2 % of the settled ticks may then differ, by at most
+    a thousandth of the peak (one late input was 1.5e-5 of it in CI);
+    every other tick agrees to share of the peak.
+    """
+    off = np.abs(live - offline)
+    assert np.count_nonzero(off > share * peak) <= 0.02 * len(off), off
+    np.testing.assert_allclose(live, offline, rtol=0,
+                               atol=max(share, 1e-3) * peak)
+
+
 def test_replay_live_feeds_the_messages_to_the_node(vehicle_bag, tmp_path):
     """The same bag over real DDS, in lockstep with a 1 kHz /clock."""
     for attempt in range(2):  # once more if DDS lost an input
@@ -204,8 +222,7 @@ def test_replay_live_feeds_the_messages_to_the_node(vehicle_bag, tmp_path):
     after &= stamps < offline.stamps[-1]  # the stop fades at the last time
     peak = np.max(np.abs(offline.torque))
     assert peak > 1.0 and after.sum() > 250
-    np.testing.assert_allclose(torque[after], offline.torque[index][after],
-                               rtol=0, atol=share * peak)
+    settled_agree(torque[after], offline.torque[index][after], share, peak)
     moment_stamps, moment = live['steering/road_wheel_moment']
     moment_index = np.searchsorted(offline.stamps, moment_stamps)
     keep = moment_index < len(offline.stamps)
@@ -213,15 +230,14 @@ def test_replay_live_feeds_the_messages_to_the_node(vehicle_bag, tmp_path):
     expected = offline.road_wheel_moment[moment_index[keep]]
     moment_peak = np.max(np.abs(expected))
     settled = moment_stamps >= offline.stamps[0] + 300 * STEP
-    np.testing.assert_allclose(moment[settled], expected[settled], rtol=0,
-                               atol=share * moment_peak)
+    settled_agree(moment[settled], expected[settled], share, moment_peak)
     # the start-up (1.4 % seen): a wrong unit, sign or input is 100 % off
     np.testing.assert_allclose(moment, expected, rtol=0,
                                atol=0.1 * moment_peak)
     effort_stamps, effort = live['steering/feedback_effort']
     late = effort_stamps >= offline.stamps[0] + 300 * STEP
     late &= effort_stamps < offline.stamps[-1]
-    np.testing.assert_allclose(
+    settled_agree(
         effort[late],
         offline.effort[np.searchsorted(offline.stamps, effort_stamps[late])],
-        rtol=0, atol=share)
+        share, 1.0)
