@@ -110,15 +110,11 @@ import math
 from typing import NamedTuple, Optional
 
 from steer_feedback.model.contact_patch import GRAVITY
+from steer_feedback.model.quantities import is_finite_number
 
 LEFT, RIGHT = 'left', 'right'
 SIDES = (LEFT, RIGHT)
 _DEG = math.pi / 180.0
-
-
-def _is_number(value):
-    return (not isinstance(value, bool) and isinstance(value, (int, float))
-            and math.isfinite(value))
 
 
 @dataclass(frozen=True)
@@ -187,33 +183,37 @@ class AxleGeometry:
         for name in ('wheelbase', 'track_width', 'wheel_radius', 'cg_height',
                      'static_front_axle_load', 'front_weight_fraction'):
             value = getattr(self, name)
-            _require(self, name, _is_number(value) and value > 0.0,
+            _require(self, name, is_finite_number(value) and value > 0.0,
                      'finite and positive')
         _require(self, 'ackermann_percentage',
-                 _is_number(self.ackermann_percentage)
+                 is_finite_number(self.ackermann_percentage)
                  and -100.0 <= self.ackermann_percentage <= 200.0,
                  'finite and within [-100, 200] %')
-        _require(self, 'caster_angle', _is_number(self.caster_angle)
+        _require(self, 'caster_angle', is_finite_number(self.caster_angle)
                  and abs(self.caster_angle) < 30.0 * _DEG,
                  'finite and within +-30 deg (+-0.5236 rad)')
         _require(self, 'kingpin_inclination',
-                 _is_number(self.kingpin_inclination)
+                 is_finite_number(self.kingpin_inclination)
                  and abs(self.kingpin_inclination) < 45.0 * _DEG,
                  'finite and within +-45 deg (+-0.7854 rad)')
-        _require(self, 'scrub_radius', _is_number(self.scrub_radius)
+        _require(self, 'scrub_radius', is_finite_number(self.scrub_radius)
                  and abs(self.scrub_radius) < self.wheel_radius,
                  'finite and shorter than wheel_radius')
         if self.mechanical_trail is not None:
             _require(self, 'mechanical_trail',
-                     _is_number(self.mechanical_trail)
+                     is_finite_number(self.mechanical_trail)
                      and abs(self.mechanical_trail) < self.wheel_radius,
                      'None or finite and shorter than wheel_radius')
         _require(self, 'front_weight_fraction',
                  self.front_weight_fraction <= 1.0, 'within (0, 1]')
         _require(self, 'front_roll_stiffness_share',
-                 _is_number(self.front_roll_stiffness_share)
+                 is_finite_number(self.front_roll_stiffness_share)
                  and 0.0 <= self.front_roll_stiffness_share <= 1.0,
                  'finite and within [0, 1]')
+        for name in _NUMBER_FIELDS:  # numpy's scalars, ints: floats
+            value = getattr(self, name)
+            if value is not None:
+                object.__setattr__(self, name, float(value))
         object.__setattr__(self, '_gravity_constants',
                            (_side_constants(self, +1.0),
                             _side_constants(self, -1.0)))
@@ -224,6 +224,13 @@ class AxleGeometry:
         if self.mechanical_trail is not None:
             return self.mechanical_trail
         return self.wheel_radius * math.tan(self.caster_angle)
+
+
+_NUMBER_FIELDS = ('wheelbase', 'track_width', 'ackermann_percentage',
+                  'caster_angle', 'kingpin_inclination', 'scrub_radius',
+                  'wheel_radius', 'mechanical_trail', 'cg_height',
+                  'static_front_axle_load', 'front_weight_fraction',
+                  'front_roll_stiffness_share')
 
 
 def _require(geometry, name, ok, what):
@@ -260,7 +267,7 @@ def _check_side(side):
 
 def _turning_curvature(mean_road_wheel_angle, geometry):
     """Signed curvature 1/R of true Ackermann about the rear-axle line."""
-    if not (_is_number(mean_road_wheel_angle)
+    if not (is_finite_number(mean_road_wheel_angle)
             and abs(mean_road_wheel_angle) < 0.5 * math.pi):
         raise ValueError('mean_road_wheel_angle must be finite and within '
                          f'+-pi/2 rad, got {mean_road_wheel_angle!r}')
@@ -360,10 +367,10 @@ def wheel_loads(axle_load: float, lateral_acceleration: float,
     half the axle load the inner wheel lifts: it carries 0 N and the outer
     the whole axle (the sum is always axle_load).
     """
-    if not (_is_number(axle_load) and axle_load >= 0.0):
+    if not (is_finite_number(axle_load) and axle_load >= 0.0):
         raise ValueError(f'axle_load must be finite and >= 0, got '
                          f'{axle_load!r}')
-    if not _is_number(lateral_acceleration):
+    if not is_finite_number(lateral_acceleration):
         raise ValueError(f'lateral_acceleration must be finite, got '
                          f'{lateral_acceleration!r}')
     half = 0.5 * axle_load
@@ -397,7 +404,7 @@ def gravity_centring_moment(side: str, road_wheel_angle: float,
     between equal loads.
     """
     constants = geometry._gravity_constants[_check_side(side)]
-    if not (_is_number(road_wheel_angle) and _is_number(vertical_load)
+    if not (is_finite_number(road_wheel_angle) and is_finite_number(vertical_load)
             and vertical_load >= 0.0):
         raise ValueError(
             'gravity_centring_moment needs a finite road_wheel_angle and a '

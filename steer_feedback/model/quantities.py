@@ -181,6 +181,28 @@ def numbers(default, unit, low, high):
                  metadata={_KEY: Quantity(tuple, unit, low, high)})
 
 
+def is_finite_number(value):
+    """
+    Tell a finite real number: an int or a float, numpy's scalars too.
+
+    Refused: bools (numpy's too), text, arrays with a dimension, complex,
+    None, and an int past the float range.  The models' own checks of
+    their arguments use it (a dataclass field checks its kind itself).
+    """
+    if value.__class__ is float:  # the common case, first
+        return math.isfinite(value)
+    if isinstance(value, (bool, str, bytes)):
+        return False
+    dtype = getattr(value, 'dtype', None)
+    if dtype is not None and (dtype.kind not in 'iuf'
+                              or getattr(value, 'ndim', 0)):
+        return False
+    try:
+        return math.isfinite(value)
+    except (TypeError, ValueError, OverflowError):
+        return False
+
+
 def quantities(cls):
     """Return {field name: Quantity} of a dataclass (class or instance)."""
     return {f.name: f.metadata[_KEY] for f in fields(cls)

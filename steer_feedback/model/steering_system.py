@@ -88,13 +88,9 @@ from steer_feedback.model.axle import (ackermann_levers, AxleGeometry,
                                        road_wheel_angles,
                                        steering_axis_moment,
                                        SteeringAxisMoment, wheel_loads)
+from steer_feedback.model.quantities import is_finite_number
 
 _TURN = 2.0 * math.pi
-
-
-def _is_number(value):
-    return (not isinstance(value, bool) and isinstance(value, (int, float))
-            and math.isfinite(value))
 
 
 def _as_float_tuple(name, values):
@@ -104,7 +100,7 @@ def _as_float_tuple(name, values):
         raise ValueError(f'{name} must be a sequence of numbers, got '
                          f'{values!r}') from None
     for value in values:
-        if not _is_number(value):
+        if not is_finite_number(value):
             raise ValueError(f'{name} must hold finite numbers, got '
                              f'{value!r} in {values!r}')
     return tuple(float(value) for value in values)
@@ -278,10 +274,10 @@ class SteeringSystemParameters:
     def __post_init__(self):
         object.__setattr__(self, '_ratio_curve',
                            _ratio_curve(self.steering_ratio))
-        if not _is_number(self.steering_ratio):
+        if not is_finite_number(self.steering_ratio):
             object.__setattr__(self, 'steering_ratio',
                                self._ratio_curve[-1])
-        if not (_is_number(self.efficiency)
+        if not (is_finite_number(self.efficiency)
                 and 0.0 < self.efficiency <= 1.0):
             raise ValueError(f'efficiency must be within (0, 1], got '
                              f'{self.efficiency!r}')
@@ -292,14 +288,21 @@ class SteeringSystemParameters:
         for name in ('friction_torque', 'damping', 'end_stop_stiffness',
                      'end_stop_damping'):
             value = getattr(self, name)
-            if not (_is_number(value) and value >= 0.0):
+            if not (is_finite_number(value) and value >= 0.0):
                 raise ValueError(f'{name} must be finite and >= 0, got '
                                  f'{value!r}')
         for name in ('friction_smoothing_rate', 'hand_wheel_angle_limit'):
             value = getattr(self, name)
-            if not (_is_number(value) and value > 0.0):
+            if not (is_finite_number(value) and value > 0.0):
                 raise ValueError(f'{name} must be finite and positive, got '
                                  f'{value!r}')
+        numbers = ('efficiency', 'friction_torque', 'friction_smoothing_rate',
+                   'damping', 'hand_wheel_angle_limit', 'end_stop_stiffness',
+                   'end_stop_damping')
+        if is_finite_number(self.steering_ratio):  # not the table
+            numbers += ('steering_ratio',)
+        for name in numbers:  # numpy's scalars, ints: floats
+            object.__setattr__(self, name, float(getattr(self, name)))
 
 
 def _ratio_curve(steering_ratio):
@@ -312,7 +315,7 @@ def _ratio_curve(steering_ratio):
     d(delta)/d(theta) = offset / r^2 and theta = delta offset / (1 - delta
     slope).  Beyond the ends the end ratio is held (slope 0).
     """
-    if _is_number(steering_ratio):
+    if is_finite_number(steering_ratio):
         if steering_ratio <= 0.0:
             raise ValueError(f'steering_ratio must be positive, got '
                              f'{steering_ratio!r}')
@@ -327,7 +330,7 @@ def _ratio_curve(steering_ratio):
                 'steering_ratio must be a number or a non-empty table of '
                 f'(hand_wheel_angle, ratio) pairs, got {steering_ratio!r}')
         for angle, ratio in pairs:
-            if not (_is_number(angle) and _is_number(ratio)):
+            if not (is_finite_number(angle) and is_finite_number(ratio)):
                 raise ValueError(
                     'steering_ratio table must hold finite numbers, got '
                     f'({angle!r}, {ratio!r})')
@@ -472,7 +475,7 @@ def _road_parts(moment):
     if moment.__class__ is SteeringAxisMoment:
         return (moment.aligning + moment.contact_patch, moment.trail,
                 moment.gravity_centring)
-    if not _is_number(moment):
+    if not is_finite_number(moment):
         raise ValueError('a steering-axis moment must be a finite number or'
                          f' a SteeringAxisMoment, got {moment!r}')
     return float(moment), 0.0, 0.0
@@ -596,7 +599,7 @@ class SteeringSystem:
         geometry, p = self._geometry, self._parameters
         for name, value in (('mean_road_wheel_rate', mean_road_wheel_rate),
                             ('vehicle_speed', vehicle_speed)):
-            if not _is_number(value):
+            if not is_finite_number(value):
                 raise ValueError(f'{name} must be finite, got {value!r}')
         angle_left, angle_right = road_wheel_angles(mean_road_wheel_angle,
                                                     geometry)
@@ -616,14 +619,14 @@ class SteeringSystem:
             right.contact_patch_moment, load_right, geometry)
         if hand_wheel_angle is None:
             theta = self.hand_wheel_angle(mean_road_wheel_angle)
-        elif _is_number(hand_wheel_angle):
+        elif is_finite_number(hand_wheel_angle):
             theta = hand_wheel_angle
         else:
             raise ValueError(f'hand_wheel_angle must be finite or None, got '
                              f'{hand_wheel_angle!r}')
         if hand_wheel_rate is None:
             rate = mean_road_wheel_rate / angle_gain(theta, p)
-        elif _is_number(hand_wheel_rate):
+        elif is_finite_number(hand_wheel_rate):
             rate = hand_wheel_rate
         else:
             raise ValueError(f'hand_wheel_rate must be finite or None, got '

@@ -89,18 +89,10 @@ import numpy as np
 
 from steer_feedback.model.contact_patch import GRAVITY
 from steer_feedback.model.jagt import low_speed_weight
+from steer_feedback.model.quantities import is_finite_number
 from steer_feedback.model.slip import (check_positive,
                                        DEFAULT_SLIP_ANGLE_LIMIT,
                                        kinematic_slip_angle)
-
-
-def _is_number(value):
-    """Tell a finite real number (numpy scalars too, not bools)."""
-    try:
-        return not isinstance(value, bool) and math.isfinite(value) \
-            and float(value) == value
-    except (TypeError, ValueError):
-        return False
 
 
 @dataclass(frozen=True)
@@ -205,12 +197,12 @@ def _axle_constants(tire, load, relaxation_length, axle_mass, damping_ratio,
         relaxation_length = tire.relaxation_length(load)
         if relaxation_length is None:
             relaxation_length = tire.unloaded_radius
-    if not (_is_number(relaxation_length) and relaxation_length > 0.0):
+    if not (is_finite_number(relaxation_length) and relaxation_length > 0.0):
         raise ValueError(f'{which} relaxation length must be finite and '
                          f'positive, got {relaxation_length!r}')
     relaxation_length = float(relaxation_length)
     stiffness = tire.cornering_stiffness(load)
-    stiffness = 2.0 * float(stiffness) if _is_number(stiffness) else math.nan
+    stiffness = 2.0 * float(stiffness) if is_finite_number(stiffness) else math.nan
     if not stiffness < 0.0:
         raise ValueError(
             f'{which} tire cornering stiffness must be finite and negative '

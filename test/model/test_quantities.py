@@ -4,10 +4,16 @@
 """Fields with unit and range: one check, an error that carries the name."""
 
 from dataclasses import dataclass
+from fractions import Fraction
+import math
 
+import numpy as np
 import pytest
+from steer_feedback.model import AxleGeometry, gravity_centring_moment
 from steer_feedback.model import check_fields, choice, ParameterError
 from steer_feedback.model import quantities, quantity
+from steer_feedback.model import SteeringSystemParameters
+from steer_feedback.model.quantities import is_finite_number
 
 
 @dataclass(frozen=True)
@@ -62,3 +68,42 @@ def test_quantities_lists_the_declared_fields_with_their_ranges():
     assert (table['length'].low, table['length'].high) == (0.5, 2.0)
     assert table['count'].kind is int
     assert table['mode'].choices == ('fast', 'slow')
+
+
+@pytest.mark.parametrize('value, expected', [
+    (1.5, True), (-0.0, True), (3, True), (np.float32(0.25), True),
+    (np.int64(7), True), (np.float64(2.0), True), (np.array(4.0), True),
+    (Fraction(1, 3), True),
+    (math.inf, False), (-math.inf, False), (math.nan, False),
+    (np.float32('nan'), False), (10 ** 400, False),
+    (True, False), (np.True_, False), ('1.5', False), (b'1', False),
+    (None, False), (1j, False), (np.array([1.0]), False), ([1.0], False),
+])
+def test_is_finite_number(value, expected):
+    assert is_finite_number(value) is expected
+
+
+def test_the_models_take_numbers_by_one_rule():
+    """Axle, steering system and vehicle: numpy scalars in, bools out."""
+    geometry = AxleGeometry(caster_angle=np.float32(0.1))
+    assert geometry.caster_angle == np.float32(0.1)
+    with pytest.raises(ValueError, match='caster_angle'):
+        AxleGeometry(caster_angle=np.True_)
+    moment = gravity_centring_moment('left', np.float32(0.2),
+                                     np.int64(3000), geometry)
+    assert moment == pytest.approx(gravity_centring_moment(
+        'left', float(np.float32(0.2)), 3000.0, geometry), rel=1e-12)
+    with pytest.raises(ValueError):
+        gravity_centring_moment('left', True, 3000.0, geometry)
+    # kept as floats: nothing of numpy's reaches the tick
+    assert geometry.caster_angle.__class__ is float
+    assert AxleGeometry(wheelbase=np.int64(3)).wheelbase.__class__ is float
+    system = SteeringSystemParameters(steering_ratio=np.float32(16.0),
+                                      damping=np.float64(0.1))
+    assert system.steering_ratio.__class__ is float
+    assert system.damping.__class__ is float
+    with pytest.raises(ValueError, match='efficiency'):
+        SteeringSystemParameters(efficiency=np.True_)
+    table = SteeringSystemParameters(steering_ratio=((0.0, 16.0),
+                                                     (np.float32(3.0), 12.0)))
+    assert table.steering_ratio[-1] == (3.0, 12.0)
