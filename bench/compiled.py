@@ -34,7 +34,7 @@ import tempfile
 import benchlib
 from benchlib import MODEL_CONFIGURATIONS, spread
 import replay_speed
-from report import _table, _yes, mmm, REPLAY_KEEP_X, TICK_SHARE
+from report import mmm, REPLAY_KEEP_X, table, TICK_SHARE, yes
 from steer_feedback import compiled
 from steer_feedback.tools import scenario as scenarios
 
@@ -119,17 +119,17 @@ def markdown(section):
         rows.append([
             f'`{name}`', mmm(c['tick_ns_compiled'], 1e-3), mmm(c['tick_ns_source'], 1e-3),
             mmm(c['tick_speedup']),
-            _yes(c['tick_share_compiled']['max'] < TICK_SHARE),
+            yes(c['tick_share_compiled']['max'] < TICK_SHARE),
             mmm(c['replay_cli_x_compiled']), mmm(c['replay_cli_x_source']),
             mmm(c['replay_speedup']),
-            _yes(c['replay_cli_x_compiled']['min'] >= REPLAY_KEEP_X)])
+            yes(c['replay_cli_x_compiled']['min'] >= REPLAY_KEEP_X)])
     return text + (
         '  Child processes take turns within each repeat; the speed-ups are the '
         "ratios of the same repeat's pair.  Targets judged on the worst repeat.\n\n"
-        + _table(['configuration', 'tick hot, compiled [us]', 'source [us]',
-                  'tick speed-up', 'compiled tick < 5 % of 1 ms',
-                  'replay offline, whole process, compiled [x real time]',
-                  'source [x]', 'replay speed-up', 'compiled replay >= 100x'], rows))
+        + table(['configuration', 'tick hot, compiled [us]', 'source [us]',
+                 'tick speed-up', 'compiled tick < 5 % of 1 ms',
+                 'replay offline, whole process, compiled [x real time]',
+                 'source [x]', 'replay speed-up', 'compiled replay >= 100x'], rows))
 
 
 if __name__ == '__main__':  # PYTHONPATH=. python bench/compiled.py

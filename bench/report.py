@@ -60,13 +60,15 @@ def pct(figure):
     return mmm(figure, 100.0, 2)
 
 
-def _table(header, rows):
+def table(header, rows):
+    """Return a Markdown table of the header and the rows."""
     lines = ['| ' + ' | '.join(header) + ' |', '|' + '---|' * len(header)]
     lines += ['| ' + ' | '.join(str(c) for c in row) + ' |' for row in rows]
     return '\n'.join(lines)
 
 
-def _yes(flag):
+def yes(flag):
+    """Return a target's verdict."""
     return 'met' if flag else '**not met**'
 
 
@@ -83,7 +85,7 @@ def _kwargs(entry):
 def model_section(model):
     names = sorted(model['substep_ns'], key=lambda name: name.startswith('euler'))
     rows = [[f'sub-step, {name}', mmm(model['substep_ns'][name])] for name in names]
-    text = '### Model cost\n\n' + _table(['work', 'ns per call'], rows)
+    text = '### Model cost\n\n' + table(['work', 'ns per call'], rows)
     configurations = model.get('configurations')
     if not configurations:
         return text
@@ -91,12 +93,12 @@ def model_section(model):
     for name, c in configurations.items():
         share = c['tick_share_of_period']
         rows.append([f'`{name}`', _kwargs(c), c['substeps_per_tick'], c['slip_source'],
-                     _us(c['tick']), pct(share), _yes(share['max'] < TICK_SHARE),
+                     _us(c['tick']), pct(share), yes(share['max'] < TICK_SHARE),
                      _us(c['two_inputs']), pct(c['tick_with_two_inputs_share_of_period']),
                      _us(c['after_sleep']), pct(c['after_sleep_share_of_period'])])
     return (text + f'\n\nFeedbackLoop.tick at 1 kHz, per configuration: {model["scenario"]}.'
             '  Target: the hot tick under 5 % of the 1 ms period (judged on the worst '
-            'repeat).\n\n' + _table(
+            'repeat).\n\n' + table(
                 ['configuration', 'settings', 'sub-steps', 'slip source', 'tick, hot [us]',
                  'share of 1 ms [%]', '< 5 %', 'on_angle + on_speed [us]',
                  'tick + inputs, share [%]', 'tick after a 0.9 ms sleep [us]',
@@ -111,9 +113,9 @@ def loop_section(loop):
             mmm(c['interval_ms.median']), mmm(c['interval_ms.p99']),
             mmm(c['interval_ms.max']), mmm(c['p99_minus_period_ms']),
             mmm(c['received_interval_ms.p99']), pct(c['cpu_share'])])
-    timing = _table(['executor', 'target [Hz]', 'achieved [Hz]', 'interval median [ms]',
-                     'interval p99 [ms]', 'interval max [ms]', 'p99 - period [ms]',
-                     'arrival p99 [ms]', 'CPU [% of a core]'], rows)
+    timing = table(['executor', 'target [Hz]', 'achieved [Hz]', 'interval median [ms]',
+                    'interval p99 [ms]', 'interval max [ms]', 'p99 - period [ms]',
+                    'arrival p99 [ms]', 'CPU [% of a core]'], rows)
     rows = []
     for c in loop['configurations']:
         rows.append([
@@ -121,10 +123,10 @@ def loop_section(loop):
             mmm(c['work_us.p99']), pct(c['work_share_median']),
             mmm(c['loop_tick_us.median']), pct(c['loop_tick_share_median']),
             mmm(c['torque_publish_us.median']), mmm(c['moment_publish_us.median'])])
-    work = _table(['executor', 'rate [Hz]', 'callback median [us]', 'callback p99 [us]',
-                   'callback share [%]', 'FeedbackLoop.tick median [us]',
-                   'FeedbackLoop.tick share [%]', 'torque publish median [us]',
-                   'moment publish median [us]'], rows)
+    work = table(['executor', 'rate [Hz]', 'callback median [us]', 'callback p99 [us]',
+                  'callback share [%]', 'FeedbackLoop.tick median [us]',
+                  'FeedbackLoop.tick share [%]', 'torque publish median [us]',
+                  'moment publish median [us]'], rows)
     skipped = (f' Not run here (no permission): {", ".join(loop["skipped"])}.'
                if loop.get('skipped') else '')
     return (f'### Loop timing\n\n{loop["inputs"]}; driver on the '
@@ -141,9 +143,9 @@ def latency_section(latency):
             c['executor'], mmm(c['relay_ms.median']), mmm(c['relay_ms.p99']),
             mmm(c['node_ms.median']), mmm(c['node_ms.p99']),
             mmm(c['added_median_ms']), mmm(c['ratio_median']), mmm(c['bound_median']),
-            _yes(c['met_median']), mmm(c['ratio_p99']), mmm(c['bound_p99']),
-            _yes(c['met_p99'])])
-    return ('### Latency\n\n' + _table(
+            yes(c['met_median']), mmm(c['ratio_p99']), mmm(c['bound_p99']),
+            yes(c['met_p99'])])
+    return ('### Latency\n\n' + table(
         ['executor (node and relay)', 'relay median [ms]', 'relay p99 [ms]',
          'node median [ms]', 'node p99 [ms]', 'node - relay, median [ms]',
          'ratio of medians', 'bound 1 + T/relay', 'median target', 'ratio of p99s',
@@ -173,7 +175,7 @@ def replay_section(replay):
                                     + duration / c['offline_write_x_realtime']['median'])}
         rows.append([
             f'`{name}`', mmm(c['loop_x_realtime']), mmm(total),
-            _yes(total['min'] >= REPLAY_KEEP_X), mmm(cli), _yes(cli['min'] >= REPLAY_KEEP_X),
+            yes(total['min'] >= REPLAY_KEEP_X), mmm(cli), yes(cli['min'] >= REPLAY_KEEP_X),
             mmm(c['offline_read_x_realtime']), mmm(c['offline_loop_x_realtime']),
             mmm(c['offline_write_x_realtime']),
             _per_tick_us(c['offline_loop_x_realtime'], duration, ticks),
@@ -190,10 +192,10 @@ def replay_section(replay):
             'the worst repeat).  The per-tick columns are the medians turned into '
             "microseconds per tick.  The last two columns: on rosbags' public Reader and "
             'Writer alone (STEER_FEEDBACK_BAG_FASTPATH=0).\n\n'
-            + _table(['configuration', 'FeedbackLoop alone', 'bag to bag', '>= 100x',
-                      'CLI, whole process', '>= 100x', 'read', 'loop', 'write',
-                      'loop per tick [us]', 'read + write per tick [us]',
-                      'public: bag to bag', 'public: CLI'], rows))
+            + table(['configuration', 'FeedbackLoop alone', 'bag to bag', '>= 100x',
+                     'CLI, whole process', '>= 100x', 'read', 'loop', 'write',
+                     'loop per tick [us]', 'read + write per tick [us]',
+                     'public: bag to bag', 'public: CLI'], rows))
 
 
 def accuracy_section(accuracy):
@@ -208,7 +210,7 @@ def accuracy_section(accuracy):
             _fmt(max(r['reference_spread_1ms'], r['reference_spread_10ms']) * 100.0)])
     return ('### Accuracy\n\nLargest |M - M_ref| over the run, % of M_f,lim = '
             f'{accuracy["moment_limit_nm"]:.2f} N m; inputs sampled at the start of each '
-            'step and held (zero-order hold).  Deterministic: one run.\n\n' + _table(
+            'step and held (zero-order hold).  Deterministic: one run.\n\n' + table(
                 ['scenario', 'peak of M_ref', 'exact 1 ms', 'Euler 1 ms', 'exact 10 ms',
                  'Euler 10 ms', 'exact 10 ms, mid-step inputs',
                  'FeedbackLoop 10 ms, 1 kHz inputs', 'FeedbackLoop vs exact',
@@ -285,7 +287,7 @@ def generic_section(name):
                 rows.append([key, mmm(value)])
             elif isinstance(value, (int, float)):
                 rows.append([key, _fmt(value)])
-        return f'### {name}\n\n' + _table(['figure', 'median (min-max)'], rows)
+        return f'### {name}\n\n' + table(['figure', 'median (min-max)'], rows)
     return render
 
 
@@ -306,8 +308,8 @@ def markdown(results, renderers=None):
         f'load average {m["load_average"][0]:.2f} at the start, '
         f'{results["load_average_end"][0]:.2f} at the end; {results["repeats"]} repeats; '
         f'took {results["seconds"]:.0f} s; ROS domain {results["ros_domain_id"]}.',
-        '### Targets\n\n' + _table(['target', 'measured', 'verdict'],
-                                   [[t, f, _yes(ok)] for t, f, ok in verdicts(results)])]
+        '### Targets\n\n' + table(['target', 'measured', 'verdict'],
+                                  [[t, f, yes(ok)] for t, f, ok in verdicts(results)])]
     sections = {'model': model_section, 'loop': loop_section, 'latency': latency_section,
                 'replay': replay_section, 'accuracy': accuracy_section}
     sections.update({k: v for k, v in (renderers or {}).items() if k not in sections})
