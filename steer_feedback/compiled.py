@@ -101,7 +101,8 @@ def _use_build():
             warnings.warn(
                 f'steer_feedback runs from source: {len(stale)} compiled '
                 f'module(s) are older than their source ({stale[0]}, ...); '
-                f'`make compiled` rebuilds them', RuntimeWarning, stacklevel=2)
+                '`make compiled` (or colcon build) rebuilds them',
+                RuntimeWarning, stacklevel=2)
         source_reason = 'stale'
         return False
     if forced != '0' and _preferred == 'source':
@@ -163,7 +164,8 @@ def summary():
     if source_reason == 'requested':
         why = f'{PURE_VARIABLE}=1'
     elif source_reason == 'stale':
-        why = 'the build is older than the source; `make compiled` rebuilds it'
+        why = ('the build is older than the source; `make compiled` (or colcon '
+               'build) rebuilds it')
     elif source_reason == 'preferred' and any(
             extension_path(name) for name in HOT_MODULES):
         why = (f'chosen for this process, faster live; '
