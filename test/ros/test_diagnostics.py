@@ -12,14 +12,17 @@ stale.  Now the loop is judged by its achieved rate and its worst gap over
 the window, and the inputs by what the ticks decided:
 
 * every loop report's level follows that rule from the figures it states;
-* every report in which the loop held (its figures within the bounds) says
-  OK for the loop, the inputs and the output, unless the publisher itself
-  paused for over half of input.timeout in that window.
+* every report whose worst gap between ticks is under half of
+  input.timeout says OK for the inputs and the output, whatever the rate
+  achieved, unless the publisher itself paused for over half of
+  input.timeout in that window: a tick that comes within that gap finds
+  a message younger than the timeout.
 
 Beside two busy loops the node holds 90-97 % of its rate here; with the
-load of other sessions on top it drops to 50-60 % in some windows, and
-then the loop is rightly not OK, so the test asserts the rule there and
-OK where the figures are good, and needs at least one good window.
+load of other sessions on top it drops to 50-60 % in some windows (gaps
+of 9-13 ms), and then the loop is rightly WARN, so the rate decides the
+loop's level and the gaps decide which windows judge the inputs and the
+output.  A stalled machine (gaps over 50 ms in every window) fails it.
 """
 
 import os
@@ -93,9 +96,10 @@ def test_steady_input_beside_two_busy_loops_reports_ok(context, busy_loops):
     for start, end, statuses in windows:
         loop = statuses['steer_feedback: loop']
         assert loop.level == _loop_level(loop), (loop.message, _values(loop))
+        gap = float(_values(loop)['worst gap between ticks [ms]']) * 1e-3
         # A pause of the feed itself can make the input stale: not judged.
-        if loop.level != OK or _paused(feed, start - TIMEOUT, end,
-                                       0.5 * TIMEOUT):
+        if gap > 0.5 * TIMEOUT or _paused(feed, start - TIMEOUT, end,
+                                          0.5 * TIMEOUT):
             continue
         held += 1
         for name in ('inputs', 'output'):
