@@ -41,6 +41,14 @@ from steer_feedback.tools.topic_map import MESSAGE_INPUTS, OUTPUTS
 from steer_feedback.tools.topic_map import WRENCH_OUTPUTS
 
 
+# s: how long --lockstep waits for the node's outputs of a tick before it
+# counts a miss and goes on (a loaded machine can stall a process for
+# tenths of a second), and how long the replay waits for the node's
+# /diagnostics (about 1 Hz) to say how many inputs it has taken.
+LOCKSTEP_TIMEOUT = 5.0
+COUNTS_WAIT = 3.0
+
+
 class LiveError(ToolError):
     """The live replay could not run (no node, no output): exit status 1."""
 
@@ -56,6 +64,7 @@ class LiveReplay:
         self.clock_hz = clock_hz
         self.lockstep = lockstep and clock_hz is not None
         self.lockstep_misses = 0  # clock messages the node did not answer
+        self._missed_last = False
         self.wait = wait
         self.tail = tail
         self.settle = settle
@@ -272,7 +281,7 @@ class LiveReplay:
             # it has taken so far (about 1 Hz), to count what it takes of
             # ours.  A node without them is replayed all the same.
             if settle_end is not None and now >= settle_end and (
-                    self._counts is not None or now >= settle_end + 1.5):
+                    self._counts is not None or now >= settle_end + COUNTS_WAIT):
                 break
             if settle_end is None and now > deadline:
                 raise LiveError(
@@ -332,7 +341,7 @@ class LiveReplay:
             time.sleep(0.01)
         self._count_delivered(before, tail_end)
 
-    def _count_delivered(self, before, after, timeout=1.5):
+    def _count_delivered(self, before, after, timeout=COUNTS_WAIT):
         """Set self.delivered from the node's diagnostics, if it has them."""
         if before is None or self.interrupted:
             return
@@ -345,14 +354,22 @@ class LiveReplay:
                 return
             time.sleep(0.02)
 
-    def _await_tick(self, heard, timeout=0.5):
-        """Wait for every output of the node's tick; return the wait [s]."""
+    def _await_tick(self, heard):
+        """
+        Wait for every output of the node's tick; return the wait [s].
+
+        Up to LOCKSTEP_TIMEOUT; after a miss, a tenth of a second until the
+        node answers again, so that a node that has gone does not hold the
+        replay for LOCKSTEP_TIMEOUT per clock message.
+        """
         began = time.perf_counter()
+        timeout = 0.1 if self._missed_last else LOCKSTEP_TIMEOUT
         expected = heard + len(OUTPUTS)  # the node writes each, we listen
         while (self.heard < expected and not self.interrupted
                and time.perf_counter() - began < timeout):
             time.sleep(0.0002)
-        if self.heard < expected:
+        self._missed_last = self.heard < expected
+        if self._missed_last:
             self.lockstep_misses += 1
         return time.perf_counter() - began
 

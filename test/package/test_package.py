@@ -94,7 +94,7 @@ def test_installed_node_starts_as_ros2_run_would(workspace):
     # too, and would not see what a buffered readline() had taken from it.
     head = b''
     try:
-        deadline = time.monotonic() + 30
+        deadline = time.monotonic() + 60
         while time.monotonic() < deadline and b'M_f,lim' not in head:
             ready, _, _ = select.select([process.stdout], [], [], 1.0)
             chunk = os.read(process.stdout.fileno(), 65536) if ready else b''

@@ -42,7 +42,10 @@ def test_flood_on_one_input_does_not_starve_the_timer_or_grow_memory(
             during = [t for t, _ in peer.torque
                       if flood.start + 0.5 <= t <= flood.end]
     assert code == 0, output
-    assert flood.sent / (flood.end - flood.start) > 20000, flood.sent
+    # A flood: at least INPUT_DEPTH (10) messages per tick, so the node's
+    # reader is full at every tick (the publisher's own rate, 50-100k msg/s
+    # here, is the machine's, and drops beside busy loops).
+    assert flood.sent / (flood.end - flood.start) > 10 * RATE_HZ, flood.sent
     rate = len(during) / (flood.end - flood.start - 0.5)
     assert rate >= 0.25 * RATE_HZ, rate
     assert rss_end - rss_start < 20e6, (rss_start, rss_end)

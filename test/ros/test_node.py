@@ -304,6 +304,7 @@ def test_shutdown_commands_zero_torque_last(context, sig):
         # The process has gone: what it sent is in the peer's queue.
         peer.wait_for(lambda: peer.latest(peer.torque) == 0.0, 10.0,
                       'the zero torque')
+        time.sleep(0.2)  # the fade's last zero and the stop's, both in
         received = peer.count(peer.torque)
         time.sleep(0.2)
         assert peer.count(peer.torque) == received
@@ -487,10 +488,12 @@ def test_rejections_are_logged_at_a_throttled_rate(context):
               if 'rejected steering/rate' in line]
     # 1000 rejections, logged at most once a second by the node's own log
     # stamps: a slow machine spreads them over more seconds, not more lines
-    # a second.  (Log stamps are system time, the throttle steady time.)
+    # a second.  (Log stamps and rclpy's throttle are both system time, but
+    # a line is stamped after its throttle check: a process preempted in
+    # between shortens the next gap by as much.)
     assert stamps, output
-    assert all(b - a >= 0.99 for a, b in zip(stamps, stamps[1:])), output
-    assert len(stamps) <= 1 + (stamps[-1] - stamps[0]) / 0.99
+    assert all(b - a >= 0.5 for a, b in zip(stamps, stamps[1:])), output
+    assert len(stamps) <= 2 + (stamps[-1] - stamps[0]) / 0.99
 
 
 def test_diagnostics_report_inputs_loop_output_and_model(

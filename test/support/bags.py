@@ -3,12 +3,14 @@
 
 """Bags written with rosbags directly, for the bag and replay tests."""
 
+import math
 from pathlib import Path
 
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 from steer_feedback.tools.bag_io import FLOAT64
 from steer_feedback.topics import ANGLE_TOPIC, RATE_TOPIC, SPEED_TOPIC
+import yaml
 
 START = 1_700_000_000 * 10 ** 9
 PLUGINS = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
@@ -53,3 +55,17 @@ def node_topics(prefix='/', count=5):
     return {prefix + ANGLE_TOPIC: (FLOAT64, float_messages(count, 1e-3)),
             prefix + RATE_TOPIC: (FLOAT64, float_messages(count, 1e-3)),
             prefix + SPEED_TOPIC: (FLOAT64, float_messages(count, 0.01))}
+
+
+def inputs_lost(output):
+    """
+    Return how many inputs the node did not get, from a live replay's bag.
+
+    'unknown' (the node's /diagnostics did not report its counts in time)
+    is taken as lost: inf, so that a test runs once more or judges the
+    replay as real time.
+    """
+    meta = yaml.safe_load((Path(output) / 'metadata.yaml').read_text())
+    value = meta['rosbag2_bagfile_information']['custom_data'][
+        'steer_feedback.inputs_lost']
+    return math.inf if value == 'unknown' else int(value)

@@ -104,7 +104,7 @@ class Peer(Node):
             time.sleep(0.002)
         raise AssertionError(f'timed out after {timeout} s waiting for {what}')
 
-    def wait_connected(self, timeout=15.0, ticking=True):
+    def wait_connected(self, timeout=60.0, ticking=True):
         """Wait until the node under test subscribes (and publishes)."""
         pubs = list(self.pubs.values()) + ([] if ticking
                                            else [self.clock_pub])

@@ -48,8 +48,8 @@ from steer_feedback.tools.outputs import agreement, read_outputs
 from steer_feedback.tools.timeline import clock_times
 from steer_feedback.topics import MOMENT_TOPIC, RATE_TOPIC
 from support import PAPER_PARAMS, REPO
+from support.bags import inputs_lost
 from support.dds import start_node, stop_node
-import yaml
 
 LIMIT = SteeringMomentModel().moment_limit  # the shipped parameters
 SIM = ['-p', 'use_sim_time:=true']
@@ -85,13 +85,6 @@ def run_with_node(bag_path, output, node_args, replay_args):
     assert 'Traceback' not in done.stderr + log
     assert done.returncode == 0, done.stdout + done.stderr + log
     return done
-
-
-def inputs_lost(output):
-    """Return how many inputs the node did not get, from the bag's data."""
-    meta = yaml.safe_load((output / 'metadata.yaml').read_text())
-    return int(meta['rosbag2_bagfile_information']['custom_data'][
-        'steer_feedback.inputs_lost'])
 
 
 def run_complete(bag_path, output, node_args, replay_args):

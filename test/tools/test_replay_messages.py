@@ -26,9 +26,8 @@ from steer_feedback.tools.errors import node_settings
 from steer_feedback.tools.offline import replay as offline_replay
 from steer_feedback.tools.outputs import read_outputs
 from support import PARAMS, REPO
-from support.bags import START, typestore, write_raw
+from support.bags import inputs_lost, START, typestore, write_raw
 from support.dds import start_node, stop_node
-import yaml
 
 STEP = 10 ** 6  # ns, 1 kHz
 COUNT = 600
@@ -196,9 +195,7 @@ def test_replay_live_feeds_the_messages_to_the_node(vehicle_bag, tmp_path):
             code, log = stop_node(node)
         assert done.returncode == 0, done.stdout + done.stderr + log
         assert 'Traceback' not in done.stderr + log
-        meta = yaml.safe_load((output / 'metadata.yaml').read_text())
-        lost = int(meta['rosbag2_bagfile_information']['custom_data'][
-            'steer_feedback.inputs_lost'])
+        lost = inputs_lost(output)
         if not lost:
             break
     # a machine that loses messages twice running: judge as real time

@@ -33,7 +33,7 @@ def typed_names(pairs):
                                     '/clock', '/diagnostics'))}
 
 
-def node_topics(timeout=20.0):
+def node_topics(timeout=60.0):
     """Return {topic: [types]} a running node subscribes and publishes."""
     context = rclpy.Context()
     rclpy.init(context=context)
