@@ -54,9 +54,9 @@
                                    # Table I's tires (docs/steering_system.md)
       track_width: 1.42            # m, Toyota Aygo 2005-09 (car-param.com)
       ackermann_percentage: 60.0   # %, assumed
-      caster_angle: 0.03490658503988659  # rad, 2 deg (sources.md: 1.7-2)
-      kingpin_inclination: 0.29670597283903605  # rad, 17 deg (sources.md)
-      scrub_radius: 0.010          # m (sources.md: -3 to 19 mm)
+      caster_angle: 0.03490658503988659  # rad, 2 deg (docs/references.md: 1.7-2)
+      kingpin_inclination: 0.29670597283903605  # rad, 17 deg (docs/references.md)
+      scrub_radius: 0.010          # m (docs/references.md: -3 to 19 mm)
       wheel_radius: 0.2381         # m, D/2 less eq 1's deflection
       cg_height: 0.50              # m, assumed
       front_roll_stiffness_share: 0.6  # assumed, = front weight share
@@ -68,7 +68,7 @@
       efficiency: 1.0              # backward; losses in the friction
       friction_torque: 0.5         # N m at the hand wheel, assumed
       friction_smoothing_rate: 0.05  # rad/s, assumed
-      damping: 0.05                # N m s/rad (sources.md: 0.02-0.1)
+      damping: 0.05                # N m s/rad (docs/references.md: 0.02-0.1)
       hand_wheel_angle_limit: 8.79645943005142  # rad, 1.4 turns each way
       end_stop_stiffness: 50.0     # N m/rad, assumed
       end_stop_damping: 2.8        # N m s/rad, critical with 0.04 kg m^2

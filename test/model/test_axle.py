@@ -26,12 +26,12 @@ def test_defaults_are_the_documented_small_car():
     assert g.static_front_axle_load == pytest.approx(2 * 200 * 9.81)
     assert (g.caster_angle, g.kingpin_inclination) == pytest.approx(
         (2 * DEG, 17 * DEG))
-    assert -0.003 <= g.scrub_radius <= 0.019  # sources.md range
+    assert -0.003 <= g.scrub_radius <= 0.019  # docs/references.md range
     # Loaded radius: Table I's D/2 less the deflection of eq 1 at 1962 N.
     tire = TireParameters()
     loaded = tire.diameter / 2 - contact_patch(tire).deflection
     assert g.wheel_radius == pytest.approx(loaded, abs=5e-5)
-    # Trail from the caster, R tan(caster), within sources.md's 7-9 mm.
+    # Trail from the caster, R tan(caster), within docs/references.md's 7-9 mm.
     assert g.mechanical_trail is None
     assert g.trail == pytest.approx(g.wheel_radius * math.tan(2 * DEG))
     assert 0.007 <= g.trail <= 0.009

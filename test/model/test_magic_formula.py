@@ -340,7 +340,7 @@ def test_relaxation_length_by_hand_at_two_points():
         carcass = 96150.0 * (1 + 0.16365 * dfz) * (1 + 0.24993 * dpi)
         assert TIRE.relaxation_length(load, pressure) == pytest.approx(
             abs(_cornering_stiffness(load, pressure)) / carcass, rel=1e-13)
-    # Measured 0.12-0.45 m for passenger-car tires (sources.md, Pacejka).
+    # Measured 0.12-0.45 m for passenger-car tires (docs/references.md, Pacejka).
     assert 0.12 < TIRE.relaxation_length(FZ0) < 0.45
     pty = MagicFormulaTire(dataclasses.replace(P, pty1=2.1, pty2=1.9,
                                                lsgal=1.5, lfzo=1.1))
