@@ -78,7 +78,7 @@ figures: venv $(COMPILED)
 	done
 
 # Benchmarks of issue 5, not tests (docs/performance.md): loop timing,
-# latency, replay speed, accuracy; a few minutes.  BENCH_ARGS='--quick'
+# latency, replay speed, accuracy; about 13 minutes.  BENCH_ARGS='--quick'
 # for a smoke run; 'bench/profiling.py' for the profiler evidence.
 BENCH_ARGS ?=
 bench: venv $(VENV)/.bench-installed $(COMPILED)
