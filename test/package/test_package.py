@@ -37,6 +37,12 @@ def _sources():
             for name in names]
 
 
+def _as_a_user():
+    """Return this environment without the code switch of make coverage."""
+    return {key: value for key, value in os.environ.items()
+            if key != 'STEER_FEEDBACK_PURE'}
+
+
 @pytest.fixture(scope='module')
 def workspace(tmp_path_factory):
     """`colcon build` of this package in a fresh workspace."""
@@ -46,7 +52,7 @@ def workspace(tmp_path_factory):
         target = package / name
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(os.path.join(REPO, name), target)
-    env = dict(os.environ, PATH=BIN + os.pathsep + os.environ['PATH'])
+    env = dict(_as_a_user(), PATH=BIN + os.pathsep + os.environ['PATH'])
     colcon = os.path.join(BIN, 'colcon')
     if not os.path.exists(colcon):  # a ROS machine: colcon on PATH
         colcon = shutil.which('colcon')
@@ -82,7 +88,7 @@ def test_colcon_installs_where_ros2_run_and_pkg_prefix_look(workspace):
 
 def test_installed_node_starts_as_ros2_run_would(workspace):
     site = next((workspace / 'lib').glob('python3*/site-packages'))
-    env = dict(os.environ, PYTHONPATH=str(site),
+    env = dict(_as_a_user(), PYTHONPATH=str(site),
                AMENT_PREFIX_PATH=str(workspace))
     params = (workspace / 'share' / 'steer_feedback' / 'config'
               / 'steer_feedback.yaml')
