@@ -54,7 +54,7 @@ _DEG = math.pi / 180.0
 _AXLE = AxleGeometry()
 _GEAR = SteeringSystemParameters()
 # The power-assist map shipped (off by default): assist factor 3 at
-# standstill, as CarMaker's default steering model [sources.md], falling
+# standstill, as CarMaker's default steering model [docs/references.md], falling
 # to 2 at 10 m/s and 1 at 30 m/s (assumed: a speed-sensitive EPS).
 _ASSIST_TORQUES = (0.0, 1.0, 2.0, 4.0, 6.0)
 _ASSIST_SPEEDS = (0.0, 10.0, 30.0)

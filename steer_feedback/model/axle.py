@@ -29,9 +29,9 @@ Sources
      Springer, 2018, ch. 3: kingpin offset at the ground (scrub radius),
      positive when the steering axis meets the ground inboard of the
      contact-patch centre.
-[P]  J. Prakash, M. Vignati, E. Sabbioni (steering-moment-paper.md):
+[P]  J. Prakash, M. Vignati, E. Sabbioni (docs/references.md):
      Table I, the tire and its 200 kg load.
-[S]  shared/reference/sources.md: geometry of small cars (caster
+[S]  docs/references.md: geometry of small cars (caster
      1.7-2 deg, kingpin inclination 17 deg, scrub radius -3 to 19 mm,
      mechanical trail 7-9 mm).
 The defaults and their sources are listed field by field on

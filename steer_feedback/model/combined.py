@@ -21,7 +21,7 @@ Sources
 -------
 [P] J. Prakash, M. Vignati, E. Sabbioni, "Exponential Decay of
     Contact-patch Friction Steering Moment with Rolling Speed"
-    (shared/reference/steering-moment-paper.md): "Future work": with
+    (docs/references.md): "Future work": with
     longitudinal and lateral shear in the patch, less friction is left for
     the torsion, so M_f,lim of eq 8 shrinks and the moment saturates
     earlier.

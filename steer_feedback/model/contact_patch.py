@@ -21,7 +21,7 @@ Sources
 -------
 [P] J. Prakash, M. Vignati, E. Sabbioni, "Exponential Decay of
     Contact-patch Friction Steering Moment with Rolling Speed"
-    (shared/reference/steering-moment-paper.md).  Equation numbers in the
+    (docs/references.md).  Equation numbers in the
     comments are those of [P].
 
 What is modelled

@@ -23,7 +23,7 @@ hands: away from the centre it resists the steer.
 
 Sources
 -------
-[S]  shared/reference/sources.md: steering ratio (median 15.2 of the
+[S]  docs/references.md: steering ratio (median 15.2 of the
      commaai/opendbc steerRatio values), 2.7-3.0 turns lock to lock
      (Toyota service manuals), column damping 0.02 N m s/rad (Parmar &
      Hung) and 0.1 N m s/rad (CarMaker), hand-wheel inertia 0.04 kg m^2
