@@ -20,7 +20,8 @@ loop      FeedbackLoop driven directly: each millisecond on_angle, on_rate,
           built on the node's loop pays at least.
 offline   the offline replay through the tools' functions: the bag read
           (bag_io.read_inputs), the loop (offline.replay), the output bag
-          written (outputs.write_output).
+          written (outputs.write_output, with the tires' wrenches, as the
+          CLI writes it).
 cli       `python -m steer_feedback.replay offline IN -o OUT`, wall time
           of the whole process, interpreter start included.
 
@@ -48,7 +49,7 @@ from steer_feedback.tools.bag_fastpath import SWITCH
 from steer_feedback.tools.bag_io import read_inputs
 from steer_feedback.tools.errors import node_settings
 from steer_feedback.tools.offline import replay
-from steer_feedback.tools.outputs import write_output
+from steer_feedback.tools.outputs import wrench_messages, write_output
 
 DURATION = 60.0  # s of bag time
 RATE_HZ = 1000.0
@@ -104,7 +105,8 @@ def offline_seconds(bag_path, out_path, path='fastpath', config=None):
         result = replay(contents, tire, config, rate_hz)
         loop = time.perf_counter() - start
         start = time.perf_counter()
-        write_output(out_path, contents, result.outputs())
+        write_output(out_path, contents, result.outputs(),  # as the CLI
+                     messages=wrench_messages(result.wrenches()))
         write = time.perf_counter() - start
     if contents.read_by != READ_BY[path]:
         raise RuntimeError(f'the bag was read by {contents.read_by}, not {path}')

@@ -31,9 +31,10 @@ of M_f,lim = 68.5 N m (docs/replay.md):
   sends it) the node's clock and the replay's drift apart by DDS and
   scheduling delays (a few ms, at up to 262 N m/s of moment change while
   pivot steering; tens of ms when the shared 2-core machine stalls a
-  process): RMS within 5 %, 99 % of samples within 25 %, the worst within
-  50 %.  A wrong unit, sign, topic or time base is off by the whole
-  moment, 100 %.
+  process): each live moment is judged against the band the offline one
+  spans within 0.25 s of it (``within_timing_band``), and the live peak
+  must reach 90 % of M_f,lim.  A wrong unit, sign, topic or time base is
+  off by the whole moment, 100 %.
 """
 
 import shutil
@@ -111,10 +112,33 @@ def moment_agreement(result, output):
                      series[MOMENT_TOPIC]), series
 
 
-def within_timing_tolerance(stats):
-    assert stats['rms'] < 0.05 * LIMIT
-    assert stats['p99'] < 0.25 * LIMIT
-    assert stats['max'] < 0.50 * LIMIT
+def within_timing_band(reference, live, window=0.25):
+    """
+    Hold a real-time replay's moment to the offline one, late or early.
+
+    reference and live: (stamps [ns], values).  In real time the node's
+    clock and the replay's drift apart by delivery and scheduling delays,
+    so each live value is judged against the band the reference spans
+    within ``window`` s of its stamp: 99 % of them within 2 % of M_f,lim
+    of that band, every one within 25 %.  A wrong unit, sign, topic or
+    time base is off by the whole moment, outside any band; a lag of 23 ms
+    at 262 N m/s (seen beside two busy loops) is 6 N m off the moment at
+    the same instant, but inside the band.
+    """
+    ref_t, ref_v = (np.asarray(a) for a in reference)
+    t, v = (np.asarray(a) for a in live)
+    inside = (t >= ref_t[0]) & (t <= ref_t[-1])
+    t, v = t[inside], v[inside]
+    assert len(t) > 100, len(t)
+    span = int(window * 1e9)
+    low = np.searchsorted(ref_t, t - span)
+    high = np.searchsorted(ref_t, t + span, side='right')
+    below = np.array([ref_v[a:b].min() for a, b in zip(low, high)])
+    above = np.array([ref_v[a:b].max() for a, b in zip(low, high)])
+    outside = np.maximum(below - v, v - above).clip(min=0.0)
+    assert np.count_nonzero(outside > 0.02 * LIMIT) <= 0.01 * len(v), (
+        np.max(outside), np.count_nonzero(outside > 0.02 * LIMIT), len(v))
+    assert np.max(outside) < 0.25 * LIMIT, np.max(outside)
 
 
 def test_no_node_is_a_clear_error(short_bag, tmp_path):
@@ -144,7 +168,9 @@ def test_wall_time_node_agrees_with_offline(short_bag, offline, tmp_path):
     # in the output bag too.
     assert stats['count'] > 300
     assert len(series[RATE_TOPIC][0]) == 3001
-    within_timing_tolerance(stats)
+    within_timing_band((offline[None].stamps, offline[None].moment),
+                       series[MOMENT_TOPIC])
+    assert np.max(np.abs(series[MOMENT_TOPIC][1])) > 0.9 * LIMIT
 
 
 def test_sim_time_40_hz_clock_in_real_time(short_bag, offline, tmp_path):
@@ -164,8 +190,9 @@ def test_sim_time_40_hz_clock_in_real_time(short_bag, offline, tmp_path):
     stamps = set(series[MOMENT_TOPIC][0].tolist())
     assert stamps <= set(clocks.tolist())
     assert len(stamps) > 0.5 * len(clocks)
-    within_timing_tolerance(modelled)
-    within_timing_tolerance(measured)
+    for result in (offline[40.0], offline[None]):
+        within_timing_band((result.stamps, result.moment),
+                           series[MOMENT_TOPIC])
     assert np.max(np.abs(series[MOMENT_TOPIC][1])) > 0.9 * LIMIT
 
 
@@ -186,8 +213,15 @@ def test_sim_time_coarse_and_fine_clock_in_lockstep(
     assert len(set(coarse_series[MOMENT_TOPIC][0].tolist())) == 121
     assert len(set(fine_series[MOMENT_TOPIC][0].tolist())) == 3001
     if lost:  # twice: the machine loses messages; judge as real time
-        for stats in (modelled, measured, both, exact):
-            within_timing_tolerance(stats)
+        for reference, live in (
+                ((offline[40.0].stamps, offline[40.0].moment),
+                 coarse_series[MOMENT_TOPIC]),
+                ((offline[None].stamps, offline[None].moment),
+                 coarse_series[MOMENT_TOPIC]),
+                ((offline[None].stamps, offline[None].moment),
+                 fine_series[MOMENT_TOPIC]),
+                (fine_series[MOMENT_TOPIC], coarse_series[MOMENT_TOPIC])):
+            within_timing_band(reference, live)
         return
     for stats in (modelled, measured, both):
         assert stats['max'] < 0.01 * LIMIT
