@@ -43,7 +43,7 @@ PURE_VARIABLE = 'STEER_FEEDBACK_PURE'
 # .tir reading, the tools, the node) stay source.
 HOT_MODULES = tuple(
     ['steer_feedback.model.' + name for name in (
-        'contact_patch', 'jagt', 'magic_formula', 'slip', 'vehicle',
+        'contact_patch', 'jagt', 'magic_formula', 'slip', 'phi', 'vehicle',
         'combined', 'axle', 'steering_system')]
     + ['steer_feedback.feedback.' + name for name in (
         'loop', 'inputs', 'integration', 'road_wheel', 'front_axle',

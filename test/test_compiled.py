@@ -69,6 +69,7 @@ def test_the_hot_modules_exist_and_cover_one_tick():
             if name.startswith(('steer_feedback.model.',
                                 'steer_feedback.feedback.'))} <= {
         'steer_feedback.model.quantities', 'steer_feedback.model.tir_file',
+        'steer_feedback.model.mf_parameters',
         'steer_feedback.feedback.config', 'steer_feedback.feedback.tire_files'}
 
 

@@ -12,7 +12,7 @@ import pytest
 from steer_feedback.model import low_speed_scale, MagicFormulaTire
 from steer_feedback.model import mf_side_slip, SideSlipAtLoad
 from steer_feedback.model import VehicleModel
-from steer_feedback.model.vehicle import _phi_pade, _phi_taylor
+from steer_feedback.model.phi import _phi_pade, _phi_taylor
 
 from support import REPO
 

@@ -12,7 +12,7 @@ import pytest
 from scipy import integrate
 from steer_feedback.model import GRAVITY, MagicFormulaTire, VehicleModel
 from steer_feedback.model import VehicleParameters
-from steer_feedback.model.vehicle import phi_step
+from steer_feedback.model.phi import phi_step
 from support import REPO
 from test_slip import SimpleTire
 

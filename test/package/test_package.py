@@ -127,7 +127,7 @@ def test_installed_node_starts_as_ros2_run_would(workspace):
              'from steer_feedback import compiled; print(compiled.summary())'],
             env=env, cwd='/', capture_output=True, text=True)
         assert library.stdout.strip() == (
-            'model code compiled (15 modules, Cython)'), library.stderr
+            'model code compiled (16 modules, Cython)'), library.stderr
     else:
         assert 'model code runs from source (not compiled' in output, output
     assert str(site) in subprocess.run(
