@@ -15,13 +15,13 @@ def compiled_extensions():
     C types); without Cython, or with STEER_FEEDBACK_PURE=1, none, and the
     package runs from source (steer_feedback/compiled.py).
     """
-    if os.environ.get('STEER_FEEDBACK_PURE', '') not in ('', '0'):
+    hot = runpy.run_path(os.path.join(here, package_name, 'compiled.py'))
+    if hot['source_requested']():
         return []
     try:
         from Cython.Build import cythonize
     except ImportError:
         return []
-    hot = runpy.run_path(os.path.join(here, package_name, 'compiled.py'))
     extensions = [
         Extension(name, [os.path.relpath(hot['source_path'](name), here)])
         for name in hot['HOT_MODULES']]

@@ -44,7 +44,7 @@ PURE_VARIABLE = 'STEER_FEEDBACK_PURE'
 HOT_MODULES = tuple(
     ['steer_feedback.model.' + name for name in (
         'contact_patch', 'jagt', 'magic_formula', 'slip', 'phi', 'vehicle',
-        'combined', 'axle', 'steering_system')]
+        'combined', 'axle', 'steering_system', 'quantities')]
     + ['steer_feedback.feedback.' + name for name in (
         'loop', 'inputs', 'integration', 'road_wheel', 'front_axle',
         'output', 'sources')])
@@ -88,11 +88,16 @@ def stale_modules():
     return stale
 
 
+def source_requested():
+    """Return whether STEER_FEEDBACK_PURE asks for source: set, not '0'."""
+    return os.environ.get(PURE_VARIABLE, '') not in ('', '0')
+
+
 def _use_build():
     """Decide, now, whether a folder's finder takes the extension modules."""
     global source_reason
     forced = os.environ.get(PURE_VARIABLE, '')
-    if forced == '1':
+    if source_requested():
         source_reason = 'requested'
         return False
     stale = stale_modules()
@@ -162,7 +167,7 @@ def summary():
     if modules and compiled == len(modules):
         return f'model code compiled ({compiled} modules, Cython)'
     if source_reason == 'requested':
-        why = f'{PURE_VARIABLE}=1'
+        why = f'{PURE_VARIABLE}={os.environ.get(PURE_VARIABLE)}'
     elif source_reason == 'stale':
         why = ('the build is older than the source; `make compiled` (or colcon '
                'build) rebuilds it')

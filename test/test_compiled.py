@@ -45,7 +45,7 @@ def _loaded(code=LOADED, **options):
 def _built():
     if not any(compiled.extension_path(name) for name in compiled.HOT_MODULES):
         pytest.skip('no compiled build here (make compiled)')
-    if os.environ.get(compiled.PURE_VARIABLE, '') not in ('', '0'):
+    if compiled.source_requested():
         pytest.skip(f'this run asked for source ({compiled.PURE_VARIABLE})')
 
 
@@ -68,8 +68,7 @@ def test_the_hot_modules_exist_and_cover_one_tick():
     assert {name for name in used - hot
             if name.startswith(('steer_feedback.model.',
                                 'steer_feedback.feedback.'))} <= {
-        'steer_feedback.model.quantities', 'steer_feedback.model.tir_file',
-        'steer_feedback.model.mf_parameters',
+        'steer_feedback.model.tir_file', 'steer_feedback.model.mf_parameters',
         'steer_feedback.feedback.config', 'steer_feedback.feedback.tire_files'}
 
 
@@ -116,6 +115,7 @@ def test_compiled_and_source_drive_alike():
     source = json.loads(run.stdout)
     for name in CONFIGURATIONS:
         here = drive(name)
+        assert all(compiled.loaded().values())  # this process: the build
         assert len(here) == len(source[name]) == 400
         # the drive reaches real torques, so agreement is not trivial
         assert max(abs(row[0]) for row in here) > 0.5, name

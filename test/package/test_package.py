@@ -16,6 +16,7 @@ import xml.etree.ElementTree as ElementTree
 from ament_flake8.main import main_with_errors
 from ament_pep257.main import main as pep257_main
 import pytest
+from steer_feedback import compiled
 
 from support import REPO
 BIN = os.path.dirname(sys.executable)
@@ -127,7 +128,8 @@ def test_installed_node_starts_as_ros2_run_would(workspace):
              'from steer_feedback import compiled; print(compiled.summary())'],
             env=env, cwd='/', capture_output=True, text=True)
         assert library.stdout.strip() == (
-            'model code compiled (16 modules, Cython)'), library.stderr
+            f'model code compiled ({len(compiled.HOT_MODULES)} modules, '
+            'Cython)'), library.stderr
     else:
         assert 'model code runs from source (not compiled' in output, output
     assert str(site) in subprocess.run(
