@@ -46,6 +46,7 @@ from steer_feedback.tools.topic_map import WRENCH_OUTPUTS
 # tenths of a second), and how long the replay waits for the node's
 # /diagnostics (about 1 Hz) to say how many inputs it has taken.
 LOCKSTEP_TIMEOUT = 5.0
+LOCKSTEP_MISSING = 0.1  # s, the wait after a miss, until it answers again
 COUNTS_WAIT = 3.0
 
 
@@ -358,12 +359,12 @@ class LiveReplay:
         """
         Wait for every output of the node's tick; return the wait [s].
 
-        Up to LOCKSTEP_TIMEOUT; after a miss, a tenth of a second until the
+        Up to LOCKSTEP_TIMEOUT; after a miss, LOCKSTEP_MISSING until the
         node answers again, so that a node that has gone does not hold the
         replay for LOCKSTEP_TIMEOUT per clock message.
         """
         began = time.perf_counter()
-        timeout = 0.1 if self._missed_last else LOCKSTEP_TIMEOUT
+        timeout = LOCKSTEP_MISSING if self._missed_last else LOCKSTEP_TIMEOUT
         expected = heard + len(OUTPUTS)  # the node writes each, we listen
         while (self.heard < expected and not self.interrupted
                and time.perf_counter() - began < timeout):

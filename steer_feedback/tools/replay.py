@@ -33,7 +33,8 @@ import time
 from steer_feedback.tools import offline
 from steer_feedback.tools.bag_io import read_inputs, remove_output, STORAGES
 from steer_feedback.tools.errors import node_settings, run_command, ToolError
-from steer_feedback.tools.live import LiveError, LiveReplay, LOCKSTEP_TIMEOUT
+from steer_feedback.tools.live import LiveError, LiveReplay
+from steer_feedback.tools.live import LOCKSTEP_MISSING, LOCKSTEP_TIMEOUT
 from steer_feedback.tools.outputs import (agreement, read_outputs,
                                           wrench_messages, write_csv,
                                           write_output)
@@ -282,9 +283,9 @@ def _live(parser, args, ros_args):
               'from replay offline accordingly', file=sys.stderr)
     if live.lockstep_misses:
         print(f'replay: warning: --lockstep: the node did not answer '
-              f'{live.lockstep_misses} /clock messages within '
-              f'{LOCKSTEP_TIMEOUT:g} s',
-              file=sys.stderr)
+              f'{live.lockstep_misses} /clock messages (waiting '
+              f'{LOCKSTEP_TIMEOUT:g} s, then {LOCKSTEP_MISSING:g} s while '
+              'it stays silent)', file=sys.stderr)
     if live.interrupted:
         print('replay: interrupted: OUTPUT holds what was recorded so far',
               file=sys.stderr)
