@@ -105,7 +105,7 @@ calculation at lock, and against a brute-force rotation of the wheel
 disc; the first-order limit against Gillespie's form.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 import math
 from typing import NamedTuple, Optional
 
@@ -210,10 +210,10 @@ class AxleGeometry:
                  is_finite_number(self.front_roll_stiffness_share)
                  and 0.0 <= self.front_roll_stiffness_share <= 1.0,
                  'finite and within [0, 1]')
-        for name in _NUMBER_FIELDS:  # numpy's scalars, ints: floats
-            value = getattr(self, name)
-            if value is not None:
-                object.__setattr__(self, name, float(value))
+        for item in fields(self):  # numpy's scalars, ints: floats
+            if item.init and getattr(self, item.name) is not None:
+                object.__setattr__(self, item.name,
+                                   float(getattr(self, item.name)))
         object.__setattr__(self, '_gravity_constants',
                            (_side_constants(self, +1.0),
                             _side_constants(self, -1.0)))
@@ -224,13 +224,6 @@ class AxleGeometry:
         if self.mechanical_trail is not None:
             return self.mechanical_trail
         return self.wheel_radius * math.tan(self.caster_angle)
-
-
-_NUMBER_FIELDS = ('wheelbase', 'track_width', 'ackermann_percentage',
-                  'caster_angle', 'kingpin_inclination', 'scrub_radius',
-                  'wheel_radius', 'mechanical_trail', 'cg_height',
-                  'static_front_axle_load', 'front_weight_fraction',
-                  'front_roll_stiffness_share')
 
 
 def _require(geometry, name, ok, what):

@@ -80,7 +80,7 @@ resisting the steer at speed and at standstill.
 """
 
 from bisect import bisect_right
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 import math
 from typing import NamedTuple, Optional, Tuple, Union
 
@@ -296,13 +296,10 @@ class SteeringSystemParameters:
             if not (is_finite_number(value) and value > 0.0):
                 raise ValueError(f'{name} must be finite and positive, got '
                                  f'{value!r}')
-        numbers = ('efficiency', 'friction_torque', 'friction_smoothing_rate',
-                   'damping', 'hand_wheel_angle_limit', 'end_stop_stiffness',
-                   'end_stop_damping')
-        if is_finite_number(self.steering_ratio):  # not the table
-            numbers += ('steering_ratio',)
-        for name in numbers:  # numpy's scalars, ints: floats
-            object.__setattr__(self, name, float(getattr(self, name)))
+        for item in fields(self):  # numpy's scalars, ints: floats
+            if item.init and is_finite_number(getattr(self, item.name)):
+                object.__setattr__(self, item.name,  # not a table or map
+                                   float(getattr(self, item.name)))
 
 
 def _ratio_curve(steering_ratio):
