@@ -84,7 +84,7 @@ def test_is_finite_number(value, expected):
 
 
 def test_the_models_take_numbers_by_one_rule():
-    """Axle, steering system and vehicle: numpy scalars in, bools out."""
+    """Axle and steering system: numpy scalars in (kept as floats), bools out."""
     geometry = AxleGeometry(caster_angle=np.float32(0.1))
     assert geometry.caster_angle == np.float32(0.1)
     with pytest.raises(ValueError, match='caster_angle'):

@@ -50,9 +50,10 @@ def test_stop_signal_fades_out_within_max_step_then_zero(context, signum):
     with node_and_peer(context) as (node, peer):
         _saturate(peer, -5.0)
         code, output = stop_node(node, signum)
-        # the node has exited: its last message is on its way, or here
+        # the node has exited: its last messages are on their way, or here
         peer.wait_for(lambda: peer.latest(peer.torque) == 0.0, 10.0,
                       'the zero torque')
+        time.sleep(0.2)  # anything still in flight lands: it must be 0 too
         torques = peer.values(peer.torque)
     assert code == 0, output
     assert 'zero torque commanded' in output
@@ -77,9 +78,10 @@ def test_second_signal_goes_straight_to_zero(context):
         peer.wait_for(lambda: -0.5 < peer.latest(peer.torque) < 0.0, 5.0,
                       'the fade to begin')
         code, output = stop_node(node, signal.SIGTERM)
-        # the node has exited: its last message is on its way, or here
+        # the node has exited: its last messages are on their way, or here
         peer.wait_for(lambda: peer.latest(peer.torque) == 0.0, 10.0,
                       'the zero torque')
+        time.sleep(0.2)  # anything still in flight lands: it must be 0 too
         torques = peer.values(peer.torque)
     assert code == 0, output
     assert torques[-1] == 0.0
