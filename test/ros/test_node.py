@@ -472,8 +472,9 @@ def test_rejections_are_logged_at_a_throttled_rate(context):
     spinner = Spinner(context, peer)
     try:
         peer.wait_connected(CONNECT)
-        for _ in range(5):
-            for _ in range(200):
+        # over 3 s, so that a throttle shorter than 1 s shows in the count
+        for _ in range(30):
+            for _ in range(34):
                 peer.send(rate=float('nan'))
             time.sleep(0.1)
         time.sleep(0.2)
@@ -486,7 +487,7 @@ def test_rejections_are_logged_at_a_throttled_rate(context):
     stamps = [float(re.search(r'\[(\d+\.\d+)\]', line).group(1))
               for line in output.splitlines()
               if 'rejected steering/rate' in line]
-    # 1000 rejections, logged at most once a second by the node's own log
+    # 1020 rejections, logged at most once a second by the node's own log
     # stamps: a slow machine spreads them over more seconds, not more lines
     # a second.  (Log stamps and rclpy's throttle are both system time, but
     # a line is stamped after its throttle check: a process preempted in
