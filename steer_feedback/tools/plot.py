@@ -423,6 +423,12 @@ def release(speed, tire=None, low_speed=V_LOW, step=1e-3, steer=0.5,
 PAPER_GAIN = 0.1
 
 
+def paper_config(config):
+    """Return config (FeedbackConfig) as the paper's figures run it."""
+    return replace(config, aligning=False, steering_system=False,
+                   gain=PAPER_GAIN)
+
+
 def paper_runs(names, settings, work=None):
     """
     Write the scenarios' bags and replay them offline, as the CLIs do.
@@ -434,8 +440,7 @@ def paper_runs(names, settings, work=None):
     feel scale (output.gain 1.0 applies to the hand-wheel torque).
     """
     tire, config, rate_hz = settings
-    config = replace(config, aligning=False, steering_system=False,
-                     gain=PAPER_GAIN)
+    config = paper_config(config)
     runs = []
     with tempfile.TemporaryDirectory(dir=work) as tmp:
         for name in names:

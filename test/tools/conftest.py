@@ -10,14 +10,13 @@ offline.replay with the shipped parameters (the paper's model), and the output b
 fig8, the CSV) that the replay command writes.
 """
 
-import dataclasses
-
 import pytest
 from steer_feedback.tools import scenario
 from steer_feedback.tools.bag_io import read_inputs
 from steer_feedback.tools.errors import node_settings
 from steer_feedback.tools.offline import replay
 from steer_feedback.tools.outputs import write_csv, write_output
+from steer_feedback.tools.plot import paper_config
 from support import PARAMS
 
 # Fig 8 compressed to 3 s (pivot 0-1 s, accelerate to 10 km/h by 1.5 s,
@@ -45,9 +44,7 @@ def paper_settings(settings):
     test_offline's at-speed test; the axle in test/feedback).
     """
     tire, config, rate_hz = settings
-    return tire, dataclasses.replace(config, aligning=False,
-                                     steering_system=False,
-                                     gain=0.1), rate_hz
+    return tire, paper_config(config), rate_hz
 
 
 @pytest.fixture(scope='session')

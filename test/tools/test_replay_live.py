@@ -37,10 +37,6 @@ of M_f,lim = 68.5 N m (docs/replay.md):
   off by the whole moment, 100 %.
 """
 
-import shutil
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 from steer_feedback.model import SteeringMomentModel
@@ -48,9 +44,9 @@ from steer_feedback.tools.offline import replay
 from steer_feedback.tools.outputs import agreement, read_outputs
 from steer_feedback.tools.timeline import clock_times
 from steer_feedback.topics import MOMENT_TOPIC, RATE_TOPIC
-from support import PAPER_PARAMS, REPO
-from support.bags import inputs_lost
+from support import PAPER_PARAMS
 from support.dds import start_node, stop_node
+from support.live import live_replay, run_complete, run_with_node
 
 LIMIT = SteeringMomentModel().moment_limit  # the shipped parameters
 SIM = ['-p', 'use_sim_time:=true']
@@ -66,44 +62,6 @@ def offline(inputs, replays, paper_settings):
     """Offline replays of the short bag: 1 kHz ticks, a 40 Hz /clock."""
     return {None: replays['short'],
             40.0: replay(inputs['short'], *paper_settings, clock_hz=40.0)}
-
-
-def live_replay(bag_path, output, *args, wait=30):
-    """Run `python -m steer_feedback.replay live`; return the process."""
-    return subprocess.run(
-        [sys.executable, '-m', 'steer_feedback.replay', 'live',
-         str(bag_path), '-o', str(output), '--wait', str(wait)]
-        + list(args), cwd=REPO, capture_output=True, text=True, timeout=90)
-
-
-def run_with_node(bag_path, output, node_args, replay_args):
-    """Start the node, replay into it, stop it; return the replay run."""
-    node = start_node(*node_args, params=PAPER_PARAMS)
-    try:
-        done = live_replay(bag_path, output, *replay_args)
-    finally:
-        code, log = stop_node(node)
-    assert 'Traceback' not in done.stderr + log
-    assert done.returncode == 0, done.stdout + done.stderr + log
-    return done
-
-
-def run_complete(bag_path, output, node_args, replay_args):
-    """
-    Run as run_with_node; once more if the node did not get every input.
-
-    Returns the number of inputs lost in the run kept (0 but on a machine
-    that loses messages twice running).
-    """
-    for attempt in range(2):
-        if output.exists():
-            shutil.rmtree(output)
-        run_with_node(bag_path, output, node_args, replay_args)
-        lost = inputs_lost(output)
-        if not lost:
-            break
-        print(f'{output.name}: {lost} inputs lost in transit')
-    return lost
 
 
 def moment_agreement(result, output):

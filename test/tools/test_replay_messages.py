@@ -13,8 +13,6 @@ frames, with the input messages copied byte for byte.
 """
 
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -25,9 +23,9 @@ from steer_feedback.tools.bag_io import read_inputs, read_topics, WRENCH
 from steer_feedback.tools.errors import node_settings
 from steer_feedback.tools.offline import replay as offline_replay
 from steer_feedback.tools.outputs import read_outputs
-from support import PARAMS, REPO
-from support.bags import inputs_lost, START, typestore, write_raw
-from support.dds import start_node, stop_node
+from support import PARAMS
+from support.bags import START, typestore, write_raw
+from support.live import run_complete
 
 STEP = 10 ** 6  # ns, 1 kHz
 COUNT = 600
@@ -182,22 +180,10 @@ def settled_agree(live, offline, share, peak):
 
 def test_replay_live_feeds_the_messages_to_the_node(vehicle_bag, tmp_path):
     """The same bag over real DDS, in lockstep with a 1 kHz /clock."""
-    for attempt in range(2):  # once more if DDS lost an input
-        output = tmp_path / f'live{attempt}'
-        node = start_node('-p', 'use_sim_time:=true', params=PARAMS)
-        try:
-            done = subprocess.run(
-                [sys.executable, '-m', 'steer_feedback.replay', 'live',
-                 str(vehicle_bag), '-o', str(output), '--wait', '30',
-                 '--clock', '--clock-hz', '1000', '--lockstep'],
-                cwd=REPO, capture_output=True, text=True, timeout=120)
-        finally:
-            code, log = stop_node(node)
-        assert done.returncode == 0, done.stdout + done.stderr + log
-        assert 'Traceback' not in done.stderr + log
-        lost = inputs_lost(output)
-        if not lost:
-            break
+    output = tmp_path / 'live'
+    lost = run_complete(vehicle_bag, output, ['-p', 'use_sim_time:=true'],
+                        ['--clock', '--clock-hz', '1000', '--lockstep'],
+                        params=PARAMS)  # once more if DDS lost an input
     # a machine that loses messages twice running: judge as real time
     share = 0.05 if lost else 1e-6
     live, _ = read_outputs(output)
