@@ -78,10 +78,11 @@ def within_timing_band(reference, live, window=0.25):
     clock and the replay's drift apart by delivery and scheduling delays,
     so each live value is judged against the band the reference spans
     within ``window`` s of its stamp: 99 % of them within 2 % of M_f,lim
-    of that band, every one within 25 %.  A wrong unit, sign, topic or
-    time base is off by the whole moment, outside any band; a lag of 23 ms
-    at 262 N m/s (seen beside two busy loops) is 6 N m off the moment at
-    the same instant, but inside the band.
+    of that band, every one within 25 %.  A wrong unit, sign, gain, topic
+    or time base (seconds for milliseconds) is off by the whole moment,
+    outside any band; a delay up to the window passes by design: about
+    80 ms (6.2 N m RMS) was seen beside two busy loops, and the lag of a
+    correct node is the machine's, not the node's.
     """
     ref_t, ref_v = (np.asarray(a) for a in reference)
     t, v = (np.asarray(a) for a in live)
