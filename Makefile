@@ -41,7 +41,8 @@ $(VENV)/.installed: requirements.txt
 # used instead where it is).  Rebuilt when a source changes; if the build
 # fails, everything still runs, from source, and the next make tries again.
 COMPILED := $(VENV)/.compiled
-HOT_SOURCES := $(wildcard steer_feedback/model/*.py steer_feedback/feedback/*.py)
+HOT_SOURCES := $(wildcard steer_feedback/model/*.py steer_feedback/feedback/*.py \
+	steer_feedback/model/*.pxd steer_feedback/feedback/*.pxd)
 compiled: $(COMPILED)
 $(COMPILED): $(VENV)/.installed setup.py steer_feedback/compiled.py $(HOT_SOURCES)
 	@mkdir -p build

@@ -77,13 +77,26 @@ def extension_path(module):
     return None
 
 
+def declarations_path(module):
+    """Return the .pxd beside one of HOT_MODULES (its C types), or None."""
+    path = os.path.join(_ROOT, *module.split('.')) + '.pxd'
+    return path if os.path.exists(path) else None
+
+
 def stale_modules():
-    """Return HOT_MODULES whose extension module is older than the source."""
+    """
+    Return HOT_MODULES whose extension module is older than its sources.
+
+    The sources of a module: its .py, and its .pxd where it has one.
+    """
     stale = []
     for module in HOT_MODULES:
         built = extension_path(module)
-        if built is not None and (os.path.getmtime(built)
-                                  < os.path.getmtime(source_path(module))):
+        if built is None:
+            continue
+        sources = [source_path(module), declarations_path(module)]
+        newest = max(os.path.getmtime(path) for path in sources if path)
+        if os.path.getmtime(built) < newest:
             stale.append(module)
     return stale
 

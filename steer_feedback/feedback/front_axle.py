@@ -108,10 +108,10 @@ class _LoadGrid:
         position = load / self._step
         index = int(position)
         weight = position - index
-        force, moment = self._at(index)(slip_angle, offset_scale)
+        force, moment = self._at(index).forces(slip_angle, offset_scale)
         if weight:
-            force_up, moment_up = self._at(index + 1)(slip_angle,
-                                                      offset_scale)
+            force_up, moment_up = self._at(index + 1).forces(slip_angle,
+                                                             offset_scale)
             force += weight * (force_up - force)
             moment += weight * (moment_up - moment)
         return force, moment

@@ -29,7 +29,6 @@ one burst after the process was frozen (arrival span ~0 s) cannot make a
 dead publisher look alive.  Its values are taken all the same.
 """
 
-from dataclasses import dataclass, field
 import math
 
 ANGLE, RATE, SPEED = 'angle', 'rate', 'speed'
@@ -55,26 +54,58 @@ def revive_span(input_timeout):
     return min(0.5 * input_timeout, 0.05)
 
 
-@dataclass(slots=True)
+# What an InputState holds (and an OdometryState besides): its slots, its
+# equality and its repr.
+_INPUT_FIELDS = ('limit', 'timeout', 'span', 'value', 'time', 'fresh_time',
+                 'run_start', 'interval_sum', 'interval_count', 'accepted',
+                 'rejected')
+_ODOMETRY_FIELDS = _INPUT_FIELDS + ('lateral_speed', 'yaw_rate',
+                                    'yaw_rate_limit')
+
+
 class InputState:
     """
     One input topic: what it accepts, its latest value, times and counts.
 
     limit: largest |value| accepted; timeout: input.timeout [s]; span:
     revive_span(timeout) [s].  The loop sets these from its config.
+    (A class with slots rather than a dataclass: inputs.pxd makes it an
+    extension type in the compiled build, which a dataclass with slots
+    cannot be.)
     """
 
-    limit: float = math.inf
-    timeout: float = 0.1
-    span: float = 0.05
-    value: float = 0.0
-    time: float = None  # of the latest accepted message; None: none yet
-    fresh_time: float = None  # of the latest trusted message
-    run_start: float = None  # first arrival after a silence, until trusted
-    interval_sum: float = 0.0  # accepted since the last tick
-    interval_count: int = 0
-    accepted: int = 0
-    rejected: dict = field(default_factory=dict)  # reason -> count
+    __slots__ = _INPUT_FIELDS
+
+    def __init__(self):
+        self.limit = math.inf
+        self.timeout = 0.1
+        self.span = 0.05
+        self.value = 0.0
+        self.time = None  # of the latest accepted message; None: none yet
+        self.fresh_time = None  # of the latest trusted message
+        self.run_start = None  # first arrival after a silence, until trusted
+        self.interval_sum = 0.0  # accepted since the last tick
+        self.interval_count = 0
+        self.accepted = 0
+        self.rejected = {}  # reason -> count
+
+    def _fields(self):
+        return _INPUT_FIELDS
+
+    def __eq__(self, other):
+        """Equal when of one class with equal fields (as a dataclass is)."""
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        names = self._fields()
+        return ([getattr(self, name) for name in names]
+                == [getattr(other, name) for name in names])
+
+    __hash__ = None  # mutable
+
+    def __repr__(self):
+        fields = ', '.join([f'{name}={getattr(self, name)!r}'
+                            for name in self._fields()])
+        return f'{self.__class__.__name__}({fields})'
 
     def configure(self, limit, timeout):
         """Set the accepted |value| and input.timeout [s] (and the span)."""
@@ -144,7 +175,6 @@ def refusal(value, limit):
     return None
 
 
-@dataclass(slots=True)
 class OdometryState(InputState):
     """
     The odometry input: the vehicle's velocity in its own frame.
@@ -154,9 +184,16 @@ class OdometryState(InputState):
     are held beside it.  A message is taken whole or not at all.
     """
 
-    lateral_speed: float = 0.0
-    yaw_rate: float = 0.0
-    yaw_rate_limit: float = math.inf
+    __slots__ = _ODOMETRY_FIELDS[len(_INPUT_FIELDS):]
+
+    def __init__(self):
+        InputState.__init__(self)
+        self.lateral_speed = 0.0
+        self.yaw_rate = 0.0
+        self.yaw_rate_limit = math.inf
+
+    def _fields(self):
+        return _ODOMETRY_FIELDS
 
     def accept_odometry(self, longitudinal_speed, lateral_speed, yaw_rate,
                         now):
@@ -187,6 +224,8 @@ class AngleRate:
     messages, low-pass filtered (first order) so that the angle's
     quantisation becomes a bounded ripple rather than torque spikes.
     """
+
+    __slots__ = ('rate', '_anchor')
 
     def __init__(self):
         self.rate = 0.0

@@ -99,7 +99,7 @@ class VehicleTire:
         if vertical_load != self._load:
             self._evaluator = self._tire.at_load(float(vertical_load))
             self._load = vertical_load
-        return self._evaluator(slip_angle, self.offset_scale)
+        return self._evaluator.forces(slip_angle, self.offset_scale)
 
     def cornering_stiffness(self, vertical_load):
         return self._tire.cornering_stiffness(vertical_load)
@@ -274,8 +274,8 @@ class RoadWheel:
         slip_angle = math.atan(self._slip)
         scale = low_speed_scale(along, self._vxlow)
         evaluator = self._evaluator
-        force, moment = evaluator(slip_angle, scale)
-        mirror_force, mirror_moment = evaluator(-slip_angle, scale)
+        force, moment = evaluator.forces(slip_angle, scale)
+        mirror_force, mirror_moment = evaluator.forces(-slip_angle, scale)
         force = 0.5 * (force - mirror_force)  # the pair's mean: odd
         moment = 0.5 * (moment - mirror_moment) * scale
         if along < 0.0:  # turned about z, the tire rolls forwards

@@ -64,6 +64,7 @@ the exact step against a tight-tolerance implicit ODE solution at
 
 from dataclasses import dataclass
 import math
+from math import pi
 
 from steer_feedback.model.contact_patch import (contact_patch, ContactPatch,
                                                 friction_moment_limit,
@@ -157,7 +158,7 @@ def _advance(moment, steer_rate, speed, dt, half_length, moment_limit,
     """
     if dt <= 0.0:
         return moment
-    lam = decay_rate(speed, half_length)
+    lam = abs(speed) / (5.0 * half_length / 6.0)  # decay_rate, eqs 18, 21
     m = moment / moment_limit
     w = -torsional_stiffness * steer_rate / moment_limit
     if w == 0.0:  # no steering: pure exponential decay, eq 21
@@ -205,13 +206,14 @@ class SteeringMomentModel:
     def __init__(self, tire: TireParameters = None):
         self._twist = 0.0
         self._limit_scale = 1.0
+        self._tire = None
         self.set_tire(tire if tire is not None else TireParameters())
 
     def set_tire(self, tire: TireParameters):
         """Recompute a, b and M_f,lim; keep the moment, within the limit."""
         if not isinstance(tire, TireParameters):
             raise TypeError('tire must be a TireParameters')
-        moment = self.moment if hasattr(self, '_tire') else 0.0
+        moment = self.moment if self._tire is not None else 0.0
         self._tire = tire
         self._params = TwistParameters.from_tire(tire)
         self._patch = contact_patch(tire)
@@ -337,7 +339,7 @@ def low_speed_weight(speed: float, low_speed: float) -> float:
     """Pacejka's w_Vlow, eq 26 of [P]: 1 at standstill, 0 beyond V_low."""
     if abs(speed) >= low_speed:
         return 0.0
-    return 0.5 * (1.0 + math.cos(math.pi * speed / low_speed))
+    return 0.5 * (1.0 + math.cos(pi * speed / low_speed))
 
 
 class WeightedJagtModel:

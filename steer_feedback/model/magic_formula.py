@@ -97,6 +97,11 @@ hand, arrays against scalars, and the shipped file's figures.
 """
 
 import math
+# math's functions as objects.  In the compiled build, magic_formula.pxd
+# cimports C's math as `math`, so that math.f(x) on a float calls C's f;
+# a function taken as a value has to come from Python's module.
+import math as py_math
+from math import pi
 from numbers import Real
 from typing import NamedTuple
 
@@ -107,9 +112,7 @@ from steer_feedback.model.mf_parameters import parameters_from_tir
 from steer_feedback.model.tir_file import read_tir
 
 EPSILON = 1e-6  # the small number of 4.E6a, 4.E26 and 4.E39, as in [M]
-# the scalar path's functions, bound once
-_atan, _cos, _sin, _sqrt = math.atan, math.cos, math.sin, math.sqrt
-_TWO_OVER_PI = 2.0 / math.pi
+_TWO_OVER_PI = 2.0 / pi
 
 
 class SideSlip(NamedTuple):
@@ -124,7 +127,7 @@ class SideSlip(NamedTuple):
 class _ScalarMath:
     """Python floats: the math module (fast at 1 kHz)."""
 
-    sin, cos, atan = math.sin, math.cos, math.atan
+    sin, cos, atan = py_math.sin, py_math.cos, py_math.atan
 
     @staticmethod
     def sign(x):
@@ -233,7 +236,7 @@ def low_speed_scale(speed: float, vxlow: float) -> float:
     speed = abs(speed)
     if speed >= vxlow:
         return 1.0
-    return 0.5 * (1.0 - math.cos(math.pi * speed / vxlow))
+    return 0.5 * (1.0 - math.cos(pi * speed / vxlow))
 
 
 def _offset_scale(speed, vxlow, scalar):
@@ -462,7 +465,7 @@ class SideSlipAtLoad:
         self._et_slope = et_slope
         self._br = br + qbz10 * by * cy  # 4.E45
         self._dr = fz * (qdz6 + qdz7 * dfz) * residual_scale  # 4.E47
-        # (4.E47 without its cos(alpha)); for __call__, in one tuple
+        # (4.E47 without its cos(alpha)); for forces, in one tuple
         self._terms = (self._shy, self._svy, by, dy, cy, self._ey_up,
                        self._ey_down, self._sht, self._et, et_slope,
                        self._btct, bt, self._dt, ct, self._br,
@@ -476,28 +479,31 @@ class SideSlipAtLoad:
         1 without the low-speed reduction).  The caller passes finite
         floats: nothing is checked here.
         """
+        return self.forces(slip_angle, offset_scale)
+
+    def forces(self, slip_angle: float, offset_scale: float = 1.0):
+        """Return what calling it returns, one call fewer (the hot callers)."""
         (shy, svy, by, dy, cy, ey_up, ey_down, sht, et, et_slope, btct, bt,
          dt, ct, br, kya_prime, dr) = self._terms
-        atan, cos = _atan, _cos
         shy *= offset_scale
         svy *= offset_scale
         alpha_y = slip_angle + shy  # 4.E20
         x = by * alpha_y
-        force = dy * _sin(cy * atan(x - (
+        force = dy * math.sin(cy * math.atan(x - (
             ey_up if alpha_y >= 0.0 else ey_down
-        ) * (x - atan(x)))) + svy  # 4.E19, 4.E24
+        ) * (x - math.atan(x)))) + svy  # 4.E19, 4.E24
         alpha_t = slip_angle + sht  # 4.E34
-        et *= 1.0 + et_slope * atan(btct * alpha_t)
+        et *= 1.0 + et_slope * math.atan(btct * alpha_t)
         if et > 1.0:  # 4.E44
             et = 1.0
         xt = bt * alpha_t
-        cos_alpha = cos(slip_angle)
-        trail = dt * cos(ct * atan(
-            xt - et * (xt - atan(xt)))) * cos_alpha  # 4.E33
+        cos_alpha = math.cos(slip_angle)
+        trail = dt * math.cos(ct * math.atan(
+            xt - et * (xt - math.atan(xt)))) * cos_alpha  # 4.E33
         # 4.E36 and 4.E47 with cos(atan(u)) = 1 / sqrt(1 + u^2), u =
         # B_r alpha_r (4.E37)
         u = br * (slip_angle + shy + svy / kya_prime)
-        residual = dr * cos_alpha * cos_alpha / _sqrt(1.0 + u * u)
+        residual = dr * cos_alpha * cos_alpha / math.sqrt(1.0 + u * u)
         return force, residual - trail * force  # 4.E31
 
     def offset_scale(self, speed: float) -> float:

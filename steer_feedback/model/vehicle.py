@@ -83,6 +83,7 @@ at 1 and 10 ms; standstill, bounds and bad input.
 from bisect import bisect_left
 from dataclasses import dataclass
 import math
+from math import nan, pi
 from typing import NamedTuple
 
 import numpy as np
@@ -155,7 +156,7 @@ class VehicleParameters:
                 or not math.isfinite(value) or value < 0.0:
             raise ValueError(f'low_speed_damping_ratio must be finite and '
                              f'>= 0, got {value!r}')
-        if self.slip_angle_limit >= 0.5 * math.pi:
+        if self.slip_angle_limit >= 0.5 * pi:
             raise ValueError(f'slip_angle_limit must be below pi/2 rad, got '
                              f'{self.slip_angle_limit!r}')
 
@@ -204,7 +205,7 @@ def _axle_constants(tire, load, relaxation_length, axle_mass, damping_ratio,
                          f'positive, got {relaxation_length!r}')
     relaxation_length = float(relaxation_length)
     stiffness = tire.cornering_stiffness(load)
-    stiffness = 2.0 * float(stiffness) if is_finite_number(stiffness) else math.nan
+    stiffness = 2.0 * float(stiffness) if is_finite_number(stiffness) else nan
     if not stiffness < 0.0:
         raise ValueError(
             f'{which} tire cornering stiffness must be finite and negative '
@@ -506,8 +507,8 @@ class VehicleModel:
                         (j10, j11, 4.0 * j12, 4.0 * j13),
                         (0.25 * hg, 0.25 * a * hg, hff, 0.0),
                         (0.25 * hrv, 0.25 * hrr, 0.0, hss))
-            w0, w1, w2, w3 = (float(x) for x in phi_step(
-                jacobian, (v0, v1, 0.25 * v2, 0.25 * v3), 1.0))
+            w0, w1, w2, w3 = [float(x) for x in phi_step(
+                jacobian, (v0, v1, 0.25 * v2, 0.25 * v3), 1.0)]
             w2, w3 = 4.0 * w2, 4.0 * w3
         else:
             raise ValueError(f'step matrix out of range (norm {norm!r})')
@@ -562,7 +563,7 @@ class VehicleModel:
         """
         if not (math.isfinite(steer_angle) and math.isfinite(dt)
                 and math.isfinite(longitudinal_speed)) or dt < 0.0 \
-                or abs(steer_angle) >= 0.5 * math.pi:
+                or abs(steer_angle) >= 0.5 * pi:
             raise ValueError(
                 'step needs a finite steer_angle within +-pi/2, a finite '
                 f'longitudinal_speed and a finite dt >= 0, got steer_angle='
