@@ -135,9 +135,11 @@ def _copy_of_the_sources(tmp_path):
 def test_a_stale_build_is_passed_over_with_a_warning(tmp_path):
     root = _copy_of_the_sources(tmp_path)
     source = root / 'steer_feedback' / 'model' / 'jagt.py'
+    declarations = source.with_suffix('.pxd')  # its C types
     fake = source.with_name('jagt' + SUFFIX)
     fake.write_bytes(b'not an extension module')
     modified = os.path.getmtime(source)
+    os.utime(declarations, (modified, modified))
     os.utime(fake, (modified - 60, modified - 60))  # built before an edit
     loaded, summary, stderr = _loaded(root=str(root))
     assert not any(loaded.values())
@@ -150,3 +152,8 @@ def test_a_stale_build_is_passed_over_with_a_warning(tmp_path):
     run = _python(LOADED, root=str(root))
     assert run.returncode != 0
     assert 'jagt' in run.stderr
+    # An edit of the .pxd alone makes the build stale too.
+    os.utime(declarations, (modified + 120, modified + 120))
+    loaded, _, stderr = _loaded(root=str(root))
+    assert not any(loaded.values())
+    assert 'older than their source (steer_feedback.model.jagt' in stderr

@@ -53,8 +53,9 @@ from steer_feedback.feedback.road_wheel import RoadWheel
 from steer_feedback.feedback.sources import (HAND_WHEEL, MOTION,
                                              SourceArbiter, SPEED as
                                              SPEED_QUANTITY, STEER)
-from steer_feedback.model import ParameterError, SteeringMomentModel
-from steer_feedback.model import TireParameters
+from steer_feedback.model import ParameterError, TireParameters
+# from its own module, as loop.pxd cimports it
+from steer_feedback.model.jagt import SteeringMomentModel
 
 # The names of the further inputs' states (FeedbackLoop.inputs).
 TWIST, HAND_WHEEL_ANGLE, HAND_WHEEL_RATE = ('twist', 'hand_wheel_angle',
