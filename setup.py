@@ -11,9 +11,10 @@ here = os.path.dirname(os.path.abspath(__file__))
 def compiled_extensions():
     """The hot modules as extension modules, where Cython is installed.
 
-    The same sources, compiled with Python's semantics (annotations are not
-    C types); without Cython, or with STEER_FEEDBACK_PURE=1, none, and the
-    package runs from source (steer_feedback/compiled.py).
+    The same sources, with the C types of the .pxd beside a module where
+    it has one (annotations are not C types); without Cython, or with
+    STEER_FEEDBACK_PURE=1, none, and the package runs from source
+    (steer_feedback/compiled.py).
     """
     hot = runpy.run_path(os.path.join(here, package_name, 'compiled.py'))
     if hot['source_requested']():

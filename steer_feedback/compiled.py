@@ -4,9 +4,18 @@ Which of the hot modules run compiled, and the choice of source instead.
 The model and the loop are written once, in Python.  Where Cython is
 installed at build time, `setup.py` also compiles the modules that one
 tick runs through (`HOT_MODULES`) into extension modules, from the same
-sources with Python's own semantics (no annotation typing, no .pxd): each
-`foo.py` gets a `foo.<abi>.so` beside it.  Nothing else changes, and
-without Cython the package runs from source.
+sources: each `foo.py` gets a `foo.<abi>.so` beside it.  Where a
+`foo.pxd` lies beside it, it gives the module's hot classes and
+functions C types (extension types with double fields, typed locals, C's
+math for `math.f(x)` on a double); annotations are not read as types.
+The .py stays the code, and without Cython the package runs from it.
+What a typed build may do differently: a field declared double holds a
+float (an int given is converted), a value that is not a number raises
+TypeError where the source would fail later, C's math returns a NaN or
+an inf where Python's raises (the typed functions never pass it a value
+out of its domain, and the steps check their results), and an instance of
+an extension type takes no attribute it does not declare (FeedbackLoop's
+keeps a __dict__).  test/test_compiled.py drives both codes and compares.
 
 The build is faster where the same code runs again and again with its
 caches warm (a replay, a scenario, a script of the model: the axle's hot
@@ -21,9 +30,9 @@ So each process chooses:
   the build, whatever the process asked for (coverage and the line
   profiler need source; a node on a machine where the build is faster
   live can take it);
-- an extension module older than its source (an edit since the last
-  build) makes the whole package run from source, with a warning, so an
-  edit is never shadowed by a stale build.
+- an extension module older than its source or its .pxd (an edit since
+  the last build) makes the whole package run from source, with a
+  warning, so an edit is never shadowed by a stale build.
 
 Each folder of the package gets its import finder when its first module is
 imported, with or without the extension modules as chosen then; a choice

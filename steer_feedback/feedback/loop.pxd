@@ -25,6 +25,9 @@ cdef class FeedbackLoop:
     cdef public double _steer_angle, _torque, _fade
     cdef public bint _enabled, _reset_requested
 
+    @cython.locals(rate=InputState, speed_state=InputState,
+                   state=InputState, dt=cython.double)
+    cpdef tick(self, now)
     cdef _take_angle(self, value, now)
     cdef _motion_state(self)
     cdef _hand_wheel_motion(self, now)
@@ -34,6 +37,8 @@ cdef class FeedbackLoop:
     cdef bint _advance_stage(self, stage, now, last, dt, steer_rate, speed,
                              rate_until, motion) except -1
     cdef tuple _odometry_stale(self, motion, now)
+    @cython.locals(wheel=RoadWheel, moment=cython.double,
+                   road_wheel_moment=cython.double, goal=cython.double)
     cdef _at_speed(self, now, last, dt, steer_rate, speed, rate_until,
                    source, stale, steps, motion)
     cdef _axle(self, now, last, dt, steer_rate, speed, rate_until, source,

@@ -96,6 +96,16 @@ class TickResult(NamedTuple):
     right: object = None
 
 
+# A tick at speed or with the axle builds its TickResult from every field
+# in order with tuple.__new__, which is what the namedtuple's own __new__
+# (Python code, 22 parameters) does: a third of the cost.  The at-speed
+# tick's last fields are the defaults.
+_new_tuple = tuple.__new__
+_AFTER_EFFORT = TickResult._fields.index('effort') + 1
+_NO_HAND_WHEEL = tuple(TickResult._field_defaults[name]
+                       for name in TickResult._fields[_AFTER_EFFORT:])
+
+
 def _stage_settings(config):
     """Return what RoadWheel.configure takes from a config."""
     return (config.front_tire, config.rear_tire, config.vehicle,
@@ -501,11 +511,11 @@ class FeedbackLoop:
         goal = 0.0 if stale or not self._enabled else 1.0
         torque, self._fade, saturated = shape_output(
             road_wheel_moment, self._torque, self._fade, goal, cfg, dt)
-        return TickResult(torque, moment, steer_rate, speed, source,
-                          self._fade, saturated, stale, steps,
-                          road_wheel_moment, wheel.lateral_force,
-                          wheel.aligning_moment, wheel.slip_angle,
-                          wheel.source, effort(torque, cfg))
+        return _new_tuple(TickResult, (
+            torque, moment, steer_rate, speed, source, self._fade, saturated,
+            stale, steps, road_wheel_moment, wheel.lateral_force,
+            wheel.aligning_moment, wheel.slip_angle, wheel.source,
+            effort(torque, cfg)) + _NO_HAND_WHEEL)
 
     def _axle(self, now, last, dt, steer_rate, speed, rate_until, source,
               stale, steps, motion, hand):
@@ -536,15 +546,14 @@ class FeedbackLoop:
         torque, self._fade, saturated = shape_output(
             hand_wheel.total, self._torque, self._fade, goal, cfg, dt)
         left = axle.left
-        return TickResult(torque, 0.5 * (left_moment + right_moment),
-                          steer_rate, speed, source, self._fade, saturated,
-                          stale, steps, axle.road_wheel_moment,
-                          axle.lateral_force,
-                          left.aligning_moment + axle.right.aligning_moment,
-                          0.5 * (left.slip_angle + axle.right.slip_angle),
-                          axle.source, effort(torque, cfg), hand_wheel,
-                          hand_angle, hand_rate, hand_source, left,
-                          axle.right)
+        return _new_tuple(TickResult, (
+            torque, 0.5 * (left_moment + right_moment), steer_rate, speed,
+            source, self._fade, saturated, stale, steps,
+            axle.road_wheel_moment, axle.lateral_force,
+            left.aligning_moment + axle.right.aligning_moment,
+            0.5 * (left.slip_angle + axle.right.slip_angle), axle.source,
+            effort(torque, cfg), hand_wheel, hand_angle, hand_rate,
+            hand_source, left, axle.right))
 
     def fade_out(self, dt):
         """

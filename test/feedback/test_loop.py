@@ -13,7 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 import pytest
 from scipy import integrate
-from steer_feedback.feedback import FeedbackConfig, FeedbackLoop
+from steer_feedback.feedback import FeedbackConfig, FeedbackLoop, TickResult
 from steer_feedback.model import advance_moment, moment_rate
 from steer_feedback.model import SteeringMomentModel, TireParameters
 
@@ -408,3 +408,24 @@ def test_enabled_reports_set_enabled():
 def test_shutdown_torque_is_zero_and_remembered_as_sent():
     loop = saturated_loop()
     assert loop.shutdown_torque() == 0.0 and loop.torque == 0.0
+
+
+@pytest.mark.parametrize('changes', [
+    {'aligning': False, 'steering_system': False},
+    {'steering_system': False}, {}], ids=['paper', 'at-speed', 'axle'])
+def test_every_tick_result_has_every_field(changes):
+    # the at-speed and axle ticks build their TickResult field by field
+    loop = FeedbackLoop(config=FeedbackConfig(**changes))
+    results = run(loop, 0.3, rate=5 * DEG, speed=10.0)
+    for result in results:
+        assert type(result) is TickResult
+        assert len(result) == len(TickResult._fields)
+    last = results[-1]
+    assert last.moment != 0.0 and last.torque != 0.0
+    assert last.effort == pytest.approx(last.torque / FeedbackConfig(
+        ).device_rated_torque)
+    if changes.get('steering_system', True):
+        assert last.hand_wheel is not None and last.left is not None
+    else:
+        assert (last.hand_wheel, last.left, last.right) == (None, None, None)
+        assert last.hand_wheel_source == 'none'
