@@ -6,6 +6,8 @@
 # Python's here: substep_count's ceil is an int of any size.)
 cimport cython
 
+from steer_feedback.model.jagt cimport SteeringMomentModel
+
 @cython.locals(driven_end=cython.double, span=cython.double)
-cpdef tuple integrate(model, double start, double end, double steer_rate,
+cpdef tuple integrate(SteeringMomentModel model, double start, double end, double steer_rate,
                       double speed, double rate_until, config)

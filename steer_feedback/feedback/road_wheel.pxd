@@ -6,6 +6,8 @@
 cimport cython
 from libc cimport math
 
+from steer_feedback.model.combined cimport combined_limit_scale
+from steer_feedback.model.magic_formula cimport low_speed_scale
 from steer_feedback.model.magic_formula cimport SideSlipAtLoad
 
 cdef class VehicleTire:

@@ -64,9 +64,10 @@ stage, once a tick (docs/model.md, "Road feel at every speed"):
 import math
 from typing import NamedTuple
 
-from steer_feedback.model import (advance_transient_slip,
-                                  combined_limit_scale, low_speed_scale,
-                                  VehicleModel)
+from steer_feedback.model import advance_transient_slip, VehicleModel
+# from their own modules, as road_wheel.pxd cimports them
+from steer_feedback.model.combined import combined_limit_scale
+from steer_feedback.model.magic_formula import low_speed_scale
 
 # What a tick reports as its slip source (TickResult.slip_source).
 REPORTED_SLIP_SOURCES = ('none', 'odometry', 'model')

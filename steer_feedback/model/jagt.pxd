@@ -24,3 +24,8 @@ cdef class SteeringMomentModel:
                    limit=cython.double, moment=cython.double,
                    h=cython.double)
     cpdef step(self, steer_rate, speed, dt, substeps=*)
+    cpdef set_limit_scale(self, scale)
+
+    @cython.locals(limit=cython.double, stiffness=cython.double,
+                   moment=cython.double)
+    cpdef _slide_to_limit(self)

@@ -6,6 +6,9 @@
 cimport cython
 from libc cimport math
 
+cpdef double low_speed_scale(double speed, double vxlow)
+
+
 cdef class SideSlipAtLoad:
     cdef public double vertical_load, vxlow, cornering_stiffness
     cdef public double peak_force, friction_coefficient
