@@ -18,14 +18,17 @@ an extension type takes no attribute it does not declare (FeedbackLoop's
 keeps a __dict__).  test/test_compiled.py drives both codes and compares.
 
 The build is faster where the same code runs again and again with its
-caches warm (a replay, a scenario, a script of the model: the axle's hot
-tick takes about 0.65 of its time from source) and slower where a tick follows a sleep, as
-in the live node at 1 kHz, whose caches go cold between ticks (about 1.3
-times the time of source; docs/performance.md, "Compiled or source").
-So each process chooses:
+caches warm (a replay, a scenario, a script of the model: a hot tick at
+speed takes a fifth of its time from source, the axle's a third).  The
+untyped build was slower where a tick follows a sleep, as in the live node
+at 1 kHz (about 1.3 times the time of source); the typed build is not (the
+live axle tick 88 against 111 us on the single-threaded executor, 103
+against 106 on the events executor; docs/performance.md, "Compiled or
+source").  So each process chooses:
 - the node's executable asks for source (`prefer('source')` in
-  steer_feedback/node.py, before anything else of the package loads);
-  everything else uses the build where it exists;
+  steer_feedback/node.py, before anything else of the package loads), a
+  choice kept from the untyped build; everything else uses the build
+  where it exists;
 - `STEER_FEEDBACK_PURE=1` runs from source, `STEER_FEEDBACK_PURE=0` uses
   the build, whatever the process asked for (coverage and the line
   profiler need source; a node on a machine where the build is faster
@@ -195,8 +198,7 @@ def summary():
                'build) rebuilds it')
     elif source_reason == 'preferred' and any(
             extension_path(name) for name in HOT_MODULES):
-        why = (f'chosen for this process, faster live; '
-               f'{PURE_VARIABLE}=0 takes the build')
+        why = f'chosen for this process; {PURE_VARIABLE}=0 takes the build'
     elif compiled:
         why = f'only {compiled} of {len(modules)} modules are compiled'
     else:

@@ -24,8 +24,10 @@ import sys
 
 from steer_feedback import compiled
 
-# Live, each tick follows a sleep: the hot modules run faster from source
-# there (compiled.py; STEER_FEEDBACK_PURE=0 takes the build all the same).
+# Live, each tick follows a sleep, where the untyped build was slower than
+# source; the typed build no longer is (compiled.py), but the node keeps to
+# source until that is measured over more runs.  STEER_FEEDBACK_PURE=0
+# takes the build.
 compiled.prefer('source')
 
 from steer_feedback.ros import stop_signals  # noqa: E402 (after the choice)

@@ -97,8 +97,8 @@ def test_the_node_runs_from_source_unless_told_to_take_the_build():
     _built()
     loaded, summary, _ = _loaded(NODE_FIRST)
     assert not any(loaded.values())
-    assert summary == ('model code runs from source (chosen for this process, '
-                       'faster live; STEER_FEEDBACK_PURE=0 takes the build)')
+    assert summary == ('model code runs from source (chosen for this process; '
+                       'STEER_FEEDBACK_PURE=0 takes the build)')
     loaded, _, _ = _loaded(NODE_FIRST, pure='0')
     assert all(loaded.values()), loaded
 

@@ -116,12 +116,11 @@ def test_installed_node_starts_as_ros2_run_would(workspace):
     output = head.decode() + rest
     assert 'a = 0.0684 m, b = 0.0725 m, M_f,lim = 68.52 N m' in output
     # colcon compiles the hot modules where Cython is installed
-    # (steer_feedback/compiled.py); the node runs from source, faster
-    # live, and everything else of the install takes the build.
+    # (steer_feedback/compiled.py); the node runs from source, as it
+    # chooses, and everything else of the install takes the build.
     if importlib.util.find_spec('Cython') is not None:
-        assert ('model code runs from source (chosen for this process, '
-                'faster live; STEER_FEEDBACK_PURE=0 takes the build)'
-                in output), output
+        assert ('model code runs from source (chosen for this process; '
+                'STEER_FEEDBACK_PURE=0 takes the build)' in output), output
         assert list(site.glob('steer_feedback/model/jagt.*.so'))
         library = subprocess.run(
             [sys.executable, '-c', 'import steer_feedback.feedback; '
