@@ -29,7 +29,10 @@ def compiled_extensions():
     return cythonize(
         extensions, language_level=3, quiet=True,
         build_dir=os.path.join('build', 'cython'),
-        compiler_directives={'binding': True, 'annotation_typing': False})
+        compiler_directives={'binding': True, 'annotation_typing': False,
+                             # None where a .pxd names a class: an error,
+                             # not a crash
+                             'nonecheck': True})
 
 
 setup(

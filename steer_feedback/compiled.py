@@ -10,12 +10,16 @@ functions C types (extension types with double fields, typed locals, C's
 math for `math.f(x)` on a double); annotations are not read as types.
 The .py stays the code, and without Cython the package runs from it.
 What a typed build may do differently: a field declared double holds a
-float (an int given is converted), a value that is not a number raises
-TypeError where the source would fail later, C's math returns a NaN or
-an inf where Python's raises (the typed functions never pass it a value
-out of its domain, and the steps check their results), and an instance of
-an extension type takes no attribute it does not declare (FeedbackLoop's
-keeps a __dict__).  test/test_compiled.py drives both codes and compares.
+float (an int given is converted); a value that is not a number, or an
+array given to a function typed for scalars, raises TypeError where the
+source would fail later or go on elementwise; None where a .pxd names a
+class raises (the build's `nonecheck`); C's math returns a NaN or an inf
+where Python's raises (on the values the package's own callers give, no
+typed function leaves its domain, and the steps check their results;
+SideSlipAtLoad.forces, unchecked by design, gives a NaN for an infinite
+slip angle); an instance of an extension type takes no attribute it does
+not declare (FeedbackLoop's keeps a __dict__), and its class takes no
+patched method.  test/test_compiled.py drives both codes and compares.
 
 The build is faster where the same code runs again and again with its
 caches warm (a replay, a scenario, a script of the model: a hot tick at
@@ -45,6 +49,7 @@ made later applies to modules imported later.  No ROS import here:
 
 import importlib.machinery
 import os
+import re
 import sys
 import warnings
 
@@ -95,20 +100,43 @@ def declarations_path(module):
     return path if os.path.exists(path) else None
 
 
+# A .pxd's cimport of another module of the package.
+_CIMPORT = re.compile(r'^from\s+(steer_feedback(?:\.\w+)+)\s+cimport\b',
+                      re.MULTILINE)
+
+
+def declarations_of(module):
+    """
+    Return the .pxd files that a module's build is made from.
+
+    Its own, and those it cimports, and theirs in turn: an edit of any of
+    them changes the module's C (Cython follows the same cimports).
+    """
+    found, todo = [], [module]
+    while todo:
+        path = declarations_path(todo.pop())
+        if path is None or path in found:
+            continue
+        found.append(path)
+        with open(path, encoding='utf-8') as stream:
+            todo.extend(_CIMPORT.findall(stream.read()))
+    return found
+
+
 def stale_modules():
     """
     Return HOT_MODULES whose extension module is older than its sources.
 
-    The sources of a module: its .py, and its .pxd where it has one.
+    The sources of a module: its .py and ``declarations_of`` it.  A .pxd
+    deleted since the build is not seen: `make clean`, then build again.
     """
     stale = []
     for module in HOT_MODULES:
         built = extension_path(module)
         if built is None:
             continue
-        sources = [source_path(module), declarations_path(module)]
-        newest = max(os.path.getmtime(path) for path in sources if path)
-        if os.path.getmtime(built) < newest:
+        sources = [source_path(module)] + declarations_of(module)
+        if os.path.getmtime(built) < max(map(os.path.getmtime, sources)):
             stale.append(module)
     return stale
 

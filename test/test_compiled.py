@@ -135,10 +135,10 @@ def _copy_of_the_sources(tmp_path):
 def test_a_stale_build_is_passed_over_with_a_warning(tmp_path):
     root = _copy_of_the_sources(tmp_path)
     source = root / 'steer_feedback' / 'model' / 'jagt.py'
-    declarations = source.with_suffix('.pxd')  # its C types
     fake = source.with_name('jagt' + SUFFIX)
     fake.write_bytes(b'not an extension module')
     modified = os.path.getmtime(source)
+    declarations = source.with_suffix('.pxd')  # its C types
     os.utime(declarations, (modified, modified))
     os.utime(fake, (modified - 60, modified - 60))  # built before an edit
     loaded, summary, stderr = _loaded(root=str(root))
@@ -152,8 +152,37 @@ def test_a_stale_build_is_passed_over_with_a_warning(tmp_path):
     run = _python(LOADED, root=str(root))
     assert run.returncode != 0
     assert 'jagt' in run.stderr
-    # An edit of the .pxd alone makes the build stale too.
+    # An edit of its .pxd alone makes the build stale too.
     os.utime(declarations, (modified + 120, modified + 120))
     loaded, _, stderr = _loaded(root=str(root))
     assert not any(loaded.values())
     assert 'older than their source (steer_feedback.model.jagt' in stderr
+
+
+def test_a_build_is_stale_after_an_edit_of_a_pxd_it_cimports(tmp_path):
+    package = _copy_of_the_sources(tmp_path) / 'steer_feedback'
+    fake = package / 'feedback' / ('loop' + SUFFIX)  # the only build here
+    fake.write_bytes(b'not an extension module')
+    sources = list(package.glob('*/*.py')) + list(package.glob('*/*.pxd'))
+    base = max(map(os.path.getmtime, sources))
+    for path in sources:
+        os.utime(path, (base, base))
+    os.utime(fake, (base + 60, base + 60))
+
+    def stale():
+        run = _python('from steer_feedback import compiled; '
+                      'print(compiled.stale_modules())',
+                      root=str(package.parent))
+        assert run.returncode == 0, run.stderr
+        return run.stdout.strip()
+
+    assert stale() == '[]'
+    # loop.pxd cimports jagt's types (and road_wheel's, which cimports
+    # magic_formula's); vehicle.pxd is none of loop's
+    for name, expected in (('model/jagt.pxd', True),
+                           ('model/magic_formula.pxd', True),
+                           ('model/vehicle.pxd', False)):
+        os.utime(package / name, (base + 120, base + 120))
+        assert stale() == ("['steer_feedback.feedback.loop']" if expected
+                           else '[]'), name
+        os.utime(package / name, (base, base))

@@ -26,7 +26,8 @@ cdef class RoadWheel:
     cdef public double slip_angle, lateral_force, aligning_moment
     cdef public double limit_scale
     cdef public bint _combined
-    cdef public tuple _motion, _vehicle_tires
+    cdef public tuple _vehicle_tires
+    cdef public object _motion  # any (u, v, r) sequence, as from source
     cdef public object _vehicle, source, failed_steps
     cdef public SideSlipAtLoad _evaluator
 
