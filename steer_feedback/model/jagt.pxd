@@ -6,6 +6,8 @@
 cimport cython
 from libc cimport math
 
+cpdef double decay_rate(double speed, double half_length)
+
 @cython.locals(x=cython.double)
 cpdef double _one_minus_exp_over(double rate, double dt)
 

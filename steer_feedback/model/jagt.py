@@ -158,7 +158,7 @@ def _advance(moment, steer_rate, speed, dt, half_length, moment_limit,
     """
     if dt <= 0.0:
         return moment
-    lam = abs(speed) / (5.0 * half_length / 6.0)  # decay_rate, eqs 18, 21
+    lam = decay_rate(speed, half_length)
     m = moment / moment_limit
     w = -torsional_stiffness * steer_rate / moment_limit
     if w == 0.0:  # no steering: pure exponential decay, eq 21
