@@ -56,15 +56,16 @@ import warnings
 PURE_VARIABLE = 'STEER_FEEDBACK_PURE'
 
 # The modules one tick of FeedbackLoop runs through, for each model
-# configuration (paper, at-speed, axle).  Cold modules (parameter checks,
-# .tir reading, the tools, the node) stay source.
+# configuration (paper, at-speed, axle), and the offline replay's loop
+# over the ticks (feedback.drive).  Cold modules (parameter checks, .tir
+# reading, the tools, the node) stay source.
 HOT_MODULES = tuple(
     ['steer_feedback.model.' + name for name in (
         'contact_patch', 'jagt', 'magic_formula', 'slip', 'phi', 'vehicle',
         'combined', 'axle', 'steering_system', 'quantities')]
     + ['steer_feedback.feedback.' + name for name in (
         'loop', 'inputs', 'integration', 'road_wheel', 'front_axle',
-        'output', 'sources')])
+        'output', 'sources', 'drive')])
 
 PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))
 _ROOT = os.path.dirname(PACKAGE_DIR)

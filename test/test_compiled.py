@@ -49,15 +49,20 @@ def _built():
         pytest.skip(f'this run asked for source ({compiled.PURE_VARIABLE})')
 
 
-def test_the_hot_modules_exist_and_cover_one_tick():
+def test_the_hot_modules_exist_and_cover_the_replay_of_ticks():
     for name in compiled.HOT_MODULES:
         assert os.path.isfile(compiled.source_path(name)), name
-    # every module a tick of the axle runs through is in the list
+    # every module that the offline replay's loop over ticks of the axle
+    # runs through is in the list: 50 ticks, each after an angle and a
+    # speed (kind codes 0 and 2)
     run = _python(
         'import sys, steer_feedback.feedback as f; '
+        'from steer_feedback.feedback.drive import drive; '
         'loop = f.FeedbackLoop(); '
-        '[(loop.on_angle(0.1, t * 1e-3), loop.on_speed(5.0, t * 1e-3), '
-        'loop.tick(t * 1e-3)) for t in range(50)]; '
+        'times = [t * 1e-3 for t in range(50)]; '
+        'drive(loop, (), [0, 2] * 50, [0.1, 5.0] * 50, '
+        '[t for t in times for _ in (0, 1)], list(range(2, 101, 2)), '
+        'times, 100); '
         'import json; print(json.dumps(sorted(n for n in sys.modules '
         'if n.startswith("steer_feedback."))))',
         pure='1')

@@ -26,6 +26,8 @@ front_axle   the steered-axle stage: two tires, their steering axes and
              the steering system to the hand wheel
 output       the output stage: gain, clamp, fade, slew, hard clamp
 loop         FeedbackLoop: the node's timer logic, also run by the replay
+drive        the offline replay's loop: a FeedbackLoop over a timeline of
+             inputs, what each tick published kept as rows of numbers
 
 Everything public is importable from here, as ``steer_feedback.feedback.X``.
 """
@@ -34,6 +36,7 @@ from steer_feedback.feedback.config import (FeedbackConfig, JOINT_ANGLES,
                                             MOTION_SOURCES, RATE_SOURCES,
                                             SLIP_SOURCES, SPEED_SOURCES,
                                             STEER_SOURCES)
+from steer_feedback.feedback.drive import drive
 from steer_feedback.feedback.front_axle import FrontAxle, TireReport
 from steer_feedback.feedback.inputs import (ANGLE, AngleRate, InputState,
                                             ODOMETRY, OdometryState, RATE,
@@ -52,7 +55,7 @@ from steer_feedback.feedback.sources import (QUANTITIES, SourceArbiter,
 from steer_feedback.feedback.tire_files import (load_tire, resolve_tire_path,
                                                 share_directory, SHIPPED_TIRE)
 
-__all__ = ['ANGLE', 'AngleRate', 'effort', 'fade_out_torque',
+__all__ = ['ANGLE', 'AngleRate', 'drive', 'effort', 'fade_out_torque',
            'FeedbackConfig', 'FeedbackLoop', 'FrontAxle', 'HAND_WHEEL_ANGLE',
            'HAND_WHEEL_RATE', 'InputState', 'integrate', 'JOINT_ANGLES',
            'load_tire', 'MOTION_SOURCES', 'ODOMETRY', 'OdometryState',

@@ -25,6 +25,9 @@ cdef class FeedbackLoop:
     cdef public double _steer_angle, _torque, _fade
     cdef public bint _enabled, _reset_requested
 
+    cpdef on_angle(self, value, now)
+    cpdef on_rate(self, value, now)
+    cpdef on_speed(self, value, now)
     @cython.locals(rate=InputState, speed_state=InputState,
                    state=InputState, dt=cython.double)
     cpdef tick(self, now)

@@ -33,13 +33,12 @@ keeps nanoseconds there, where epoch seconds are 0.24 us apart.
 import contextlib
 from dataclasses import dataclass, field
 import gc
-import math
-from operator import attrgetter
 import time
 
 import numpy as np
-from steer_feedback.feedback import (ANGLE, FeedbackLoop,
-                                     REPORTED_RATE_SOURCES)
+from steer_feedback.feedback import FeedbackLoop, REPORTED_RATE_SOURCES
+from steer_feedback.feedback.drive import (ANGLE_KIND, drive, RATE_KIND,
+                                           ROWS, SPEED_KIND)
 from steer_feedback.messages import message_handlers
 from steer_feedback.tools.timeline import (clock_times, INPUT_KINDS,
                                            merged_inputs, periodic_until)
@@ -106,34 +105,44 @@ def replay(contents, tire, config, rate_hz, clock_hz=None):
     began = time.perf_counter()
     stamps, kinds, values = merged_inputs(contents)
     start, end = int(stamps[0]), int(stamps[-1])
+    if clock_hz is None:
+        arrivals, ticks, fed = _periodic_timeline(stamps, start, end, rate_hz)
+        fed_at_end = fed[-1]
+    else:
+        arrivals, ticks, fed = _clock_timeline(stamps, start, end, rate_hz,
+                                               clock_hz)
+        fed_at_end = len(stamps)
     loop = FeedbackLoop(tire, config)
     rejected = {}  # message topic -> {reason: count}
-    feed = _feeders(loop, contents, rejected)
     with _collector_paused():
-        if clock_hz is None:
-            ticks = periodic_until(start, end, rate_hz)
-            results, angles = _run_ticks(loop, feed, stamps, kinds, values,
-                                         ticks, start)
-        else:
-            ticks, results, angles = _run_clock(
-                loop, feed, stamps, kinds, values, rate_hz, clock_hz, start,
-                end)
-        result = _result(loop, ticks, results, angles, start, len(stamps),
-                         rejected)
+        table, tire_table = drive(
+            loop, _feeders(loop, contents, rejected), kinds.tolist(),
+            values.tolist(), _seconds(arrivals, start), fed,
+            _seconds(ticks, start), fed_at_end)
+    result = _result(loop, ticks, table, tire_table, start, len(stamps),
+                     rejected)
     result.seconds = time.perf_counter() - began
     return result
+
+
+def _seconds(stamps, start):
+    """Return [s] since start of stamps [ns], as a list of floats."""
+    return ((stamps - start) * 1e-9).tolist()
 
 
 def _feeders(loop, contents, rejected):
     """
     Return the feed of each kind code: feed[kind](value, now).
 
-    The Float64 inputs go to on_angle, on_rate, on_speed; a message
-    input's value is its index, the message goes through its handler of
-    steer_feedback.messages, and what it refuses is counted in
-    rejected[topic][reason] (the loop counts the Float64 refusals).
+    The Float64 inputs go to on_angle, on_rate, on_speed (the kinds that
+    drive.drive feeds itself); a message input's value is its index, the
+    message goes through its handler of steer_feedback.messages, and what
+    it refuses is counted in rejected[topic][reason] (the loop counts the
+    Float64 refusals).
     """
-    feed = [loop.on_angle, loop.on_rate, loop.on_speed]
+    feed = [None] * len(INPUT_KINDS)
+    feed[ANGLE_KIND], feed[RATE_KIND], feed[SPEED_KIND] = (
+        loop.on_angle, loop.on_rate, loop.on_speed)
     handlers = message_handlers(loop)
     for topic in MESSAGE_INPUTS:
         series = contents.messages.get(topic)
@@ -151,116 +160,75 @@ def _message_feed(handler, messages, counts):
     return feed
 
 
-def _run_ticks(loop, feed, stamps, kinds, values, ticks, start):
+def _periodic_timeline(stamps, start, end, rate_hz):
     """
-    Run the hot loop: ticks due before a message run before it is fed.
+    Return (arrivals [ns], ticks [ns], fed per tick) of ticks with the bag.
 
-    Each tick k first feeds the messages stamped at or before it, in time
-    order (searchsorted once), then ticks: a tick at a message's instant
-    sees that message.
+    The node's clock ticks with the bag: every 1/rate_hz s from the first
+    message.  A message arrives at its stamp.  Each tick k first takes
+    the messages stamped at or before it, in time order: a tick at a
+    message's instant sees that message.
     """
-    tick = loop.tick
-    angle_state = loop.inputs[ANGLE]
-    nan = math.nan
-    results, angles = [], []
-    keep, keep_angle = results.append, angles.append
-    fed = np.searchsorted(stamps, ticks, side='right').tolist()
-    kinds, values = kinds.tolist(), values.tolist()
-    times = ((stamps - start) * 1e-9).tolist()
-    j = 0
-    for until, now in zip(fed, ((ticks - start) * 1e-9).tolist()):
-        while j < until:
-            feed[kinds[j]](values[j], times[j])
-            j += 1
-        keep(tick(now))
-        keep_angle(angle_state.value if angle_state.time is not None
-                   else nan)
-    return results, angles
+    ticks = periodic_until(start, end, rate_hz)
+    return (stamps, ticks,
+            np.searchsorted(stamps, ticks, side='right').tolist())
 
 
-def _run_clock(loop, feed, stamps, kinds, values, rate_hz, clock_hz, start,
-               end):
+def _clock_timeline(stamps, start, end, rate_hz, clock_hz):
     """
-    Model a use_sim_time node fed by /clock at clock_hz.
+    Return (arrivals, ticks, fed per tick) of a node on a /clock.
 
-    The clock is at ``start`` before the first message.  A message is
-    stamped by the node with the latest clock value it has seen (clock
-    values equal to its stamp are published after it, as replay live
-    does), and the timer (period 1/rate_hz on the clock's time, missed
-    periods skipped as rcl does) runs at the clock updates that reach it.
+    The node has use_sim_time and a /clock at clock_hz.  The clock is at
+    ``start`` before the first message.  A message is stamped by the node
+    with the latest clock value it has seen (clock values equal to its
+    stamp are published after it, as replay live does), and the timer
+    (period 1/rate_hz on the clock's time, missed periods skipped as rcl
+    does) runs at the clock updates that reach it.
     """
-    tick = loop.tick
-    angle_state = loop.inputs[ANGLE]
     period = int(round(1e9 / rate_hz))
     clocks = clock_times(start, end, clock_hz)
-    # Each clock value: the messages at or before it are fed (stamped with
+    # Each clock value: the messages at or before it arrive (stamped with
     # the clock before it), then the node's clock moves to it.
-    fed = np.searchsorted(stamps, clocks, side='right').tolist()
-    clocks = clocks.tolist()
-    ticks, results, angles = [], [], []
-    now = start  # the node's clock
+    fed = np.searchsorted(stamps, clocks, side='right')
+    before = np.concatenate(([start], clocks[:-1]))
+    arrivals = np.repeat(before, np.diff(fed, prepend=0))
+    ticks, tick_fed = [], []
     due = 0  # the timer: next multiple of the period at or after now
-    i = 0
-    kinds, values = kinds.tolist(), values.tolist()
-    for clock, until in zip(clocks, fed):
-        stamp = (now - start) * 1e-9
-        while i < until:
-            feed[kinds[i]](values[i], stamp)
-            i += 1
-        now = clock
+    for now, until in zip(clocks.tolist(), fed.tolist()):
         if now >= due:
-            results.append(tick((now - start) * 1e-9))
             ticks.append(now)
-            angles.append(angle_state.value if angle_state.time is not None
-                          else math.nan)
+            tick_fed.append(until)
             due = (now // period + 1) * period
-    return np.asarray(ticks, dtype=np.int64), results, angles
+    return arrivals, np.asarray(ticks, dtype=np.int64), tick_fed
 
 
-def _columns(results):
-    """Return {field: array} of the TickResults."""
-    count = len(results)
-    names = ('torque', 'moment', 'road_wheel_moment', 'lateral_force',
-             'steer_rate', 'speed', 'fade', 'effort')
-    columns = {name: np.fromiter(map(attrgetter(name), results), float, count)
-               for name in names}
-    code = {name: i for i, name in enumerate(TICK_RATE_SOURCES)}.get
-    columns['rate_source'] = np.fromiter(
-        (code(source, 0) for source in map(attrgetter('rate_source'),
-                                           results)), np.int8, count)
-    return columns
-
-
-def _tires(ticks, results):
+def _tires(ticks, tire_table):
     """Return {wrench topic: (stamps, side, load, moment)} of the tires."""
     tires = {}
-    for topic, side in zip(WRENCH_OUTPUTS, ('left', 'right')):
-        reports = [(stamp, report) for stamp, report in zip(
-            ticks, map(attrgetter(side), results)) if report is not None]
-        count = len(reports)
-        tires[topic] = (
-            np.fromiter((s for s, _ in reports), np.int64, count),
-            *(np.fromiter((getattr(r, name) for _, r in reports), float,
-                          count)
-              for name in ('side_force', 'vertical_load',
-                           'steering_axis_moment')))
+    stride = len(tire_table) // len(WRENCH_OUTPUTS)
+    for side, topic in enumerate(WRENCH_OUTPUTS):
+        rows = tire_table[side * stride:(side + 1) * stride]
+        reported = rows[0] != 0.0
+        tires[topic] = (ticks[reported],
+                        *(np.ascontiguousarray(row[reported])
+                          for row in rows[1:]))
     return tires
 
 
-def _result(loop, ticks, results, angles, start, messages, rejected):
+def _result(loop, ticks, table, tire_table, start, messages, rejected):
     refused = {}
     for kind, topic in zip(INPUT_KINDS, INPUTS):
         if loop.inputs[kind].rejected:
             refused[topic] = dict(loop.inputs[kind].rejected)
     refused.update({topic: dict(reasons)
                     for topic, reasons in rejected.items() if reasons})
-    ticks = np.asarray(ticks, dtype=np.int64)
+    columns = dict(zip(ROWS, table))
+    columns['rate_source'] = columns['rate_source'].astype(np.int8)
     return ReplayResult(
-        stamps=ticks, angle=np.asarray(angles, dtype=float), start=start,
-        messages=messages, rejected=refused,
-        clock_resets=loop.clock_resets, tires=_tires(ticks.tolist(), results),
+        stamps=ticks, start=start, messages=messages, rejected=refused,
+        clock_resets=loop.clock_resets, tires=_tires(ticks, tire_table),
         frames=(loop.config.left_wheel_frame, loop.config.right_wheel_frame),
-        **_columns(results))
+        **columns)
 
 
 @contextlib.contextmanager
@@ -269,8 +237,8 @@ def _collector_paused():
     Pause the cyclic garbage collector over the loop.
 
     The loop allocates a TickResult a tick and no cycles: without the
-    pause, Python's collector walks the growing list of results again and
-    again, 20-25 % of the loop's time.  Results do not depend on it.
+    pause, Python's collector runs again and again over the tick's
+    allocations.  Results do not depend on it.
     """
     was_on = gc.isenabled()
     gc.disable()
