@@ -183,10 +183,12 @@ def test_a_build_is_stale_after_an_edit_of_a_pxd_it_cimports(tmp_path):
 
     assert stale() == '[]'
     # loop.pxd cimports jagt's types (and road_wheel's, which cimports
-    # magic_formula's); vehicle.pxd is none of loop's
+    # magic_formula's and vehicle's); drive.pxd cimports loop's, not the
+    # other way round
     for name, expected in (('model/jagt.pxd', True),
                            ('model/magic_formula.pxd', True),
-                           ('model/vehicle.pxd', False)):
+                           ('model/vehicle.pxd', True),
+                           ('feedback/drive.pxd', False)):
         os.utime(package / name, (base + 120, base + 120))
         assert stale() == ("['steer_feedback.feedback.loop']" if expected
                            else '[]'), name

@@ -10,6 +10,7 @@ cimport cython
 from steer_feedback.feedback.inputs cimport AngleRate, InputState
 from steer_feedback.feedback.inputs cimport OdometryState
 from steer_feedback.feedback.road_wheel cimport RoadWheel
+from steer_feedback.feedback.sources cimport SourceArbiter
 from steer_feedback.model.jagt cimport SteeringMomentModel
 
 cdef class FeedbackLoop:
@@ -20,10 +21,17 @@ cdef class FeedbackLoop:
     cdef public InputState _angle, _rate, _speed, _hand_angle, _hand_rate
     cdef public OdometryState _odometry, _twist
     cdef public AngleRate _hand_angle_rate, _angle_rate
-    cdef public object _arbiter, _last_tick, _fade_out_from
+    cdef public SourceArbiter _arbiter
+    cdef public object _last_tick, _fade_out_from
     cdef public object last, ticks, clock_resets, capped_ticks
     cdef public double _steer_angle, _torque, _fade
     cdef public bint _enabled, _reset_requested
+    # settings kept by _configure
+    cdef public double _input_timeout, _rate_filter_time_constant
+    cdef public double _max_rate, _max_angle, _mechanical_trail
+    cdef public bint _derives_rate, _steering_system, _aligning
+    cdef public bint _combined_friction
+    cdef public object _slip_source
 
     cpdef on_angle(self, value, now)
     cpdef on_rate(self, value, now)

@@ -168,6 +168,18 @@ class FeedbackLoop:
     def _configure(self, config):
         old, self.config = self.config, config
         timeout = config.input_timeout
+        # The settings that ticks and messages read, kept as fields (the
+        # compiled build's doubles and flags: no lookup in the config's
+        # dict each time)
+        self._input_timeout = timeout
+        self._derives_rate = config.rate_source != 'topic'
+        self._rate_filter_time_constant = config.rate_filter_time_constant
+        self._max_rate, self._max_angle = config.max_rate, config.max_angle
+        self._steering_system = config.steering_system
+        self._aligning = config.aligning
+        self._combined_friction = config.combined_friction
+        self._slip_source = config.slip_source
+        self._mechanical_trail = config.mechanical_trail
         self._angle.configure(config.max_angle, timeout)
         self._rate.configure(config.max_rate, timeout)
         self._speed.configure(config.max_speed, timeout)
@@ -212,11 +224,10 @@ class FeedbackLoop:
 
     def _take_angle(self, value, now):
         reason = self._angle.accept(value, now)
-        cfg = self.config
-        if reason is None and cfg.rate_source != 'topic':
+        if reason is None and self._derives_rate:
             self._angle_rate.update(self._angle.value, now,
-                                    cfg.rate_filter_time_constant,
-                                    cfg.max_rate)
+                                    self._rate_filter_time_constant,
+                                    self._max_rate)
         return reason
 
     def on_rate(self, value, now):
@@ -392,7 +403,7 @@ class FeedbackLoop:
             rate, self._angle, speed_state, self._angle_rate.rate, cfg, now)
         steps = 0
         if rate_until is not None and dt > 0.0:
-            if cfg.steering_system:
+            if self._steering_system:
                 lever_left, lever_right = self.axle.levers(self._steer_angle)
                 steps, capped = integrate(self.model, last, now,
                                           steer_rate * lever_left, speed,
@@ -411,10 +422,10 @@ class FeedbackLoop:
             if state.interval_count:
                 state.interval_sum, state.interval_count = 0.0, 0
 
-        if cfg.steering_system:
+        if self._steering_system:
             result = self._axle(now, last, dt, steer_rate, speed, rate_until,
                                 source, stale, steps, motion, hand)
-        elif cfg.aligning:
+        elif self._aligning:
             result = self._at_speed(now, last, dt, steer_rate, speed,
                                     rate_until, source, stale, steps, motion)
         else:
@@ -439,7 +450,7 @@ class FeedbackLoop:
     def _hand_wheel_motion(self, now):
         """(angle, rate) of the device's hand wheel while fresh, else None."""
         hand = self._hand_angle
-        timeout = self.config.input_timeout
+        timeout = self._input_timeout
         if not hand.is_fresh(now, timeout):
             return None
         rate = self._hand_rate
@@ -449,9 +460,9 @@ class FeedbackLoop:
 
     def _held_steer(self, now, last, steer_rate, rate_until):
         """Return the mean road-wheel angle over the tick [rad]."""
-        cfg = self.config
         angle = self._angle
-        if angle.time is not None and now - angle.time <= cfg.input_timeout:
+        if angle.time is not None and \
+                now - angle.time <= self._input_timeout:
             steer = angle.value
         else:
             # no recent angle: the last one moved by the steer rate
@@ -459,7 +470,7 @@ class FeedbackLoop:
             driven = (now if now < rate_until else rate_until) - last
             steer = self._steer_angle
             if driven > 0.0:
-                limit = cfg.max_angle
+                limit = self._max_angle
                 steer += steer_rate * driven
                 steer = limit if steer > limit else (
                     -limit if steer < -limit else steer)
@@ -468,7 +479,7 @@ class FeedbackLoop:
 
     def _measured_motion(self, motion, fresh):
         """Return the measured (u, v, r) if the slip comes from it."""
-        slip_source = self.config.slip_source
+        slip_source = self._slip_source
         if slip_source == 'odometry' or (slip_source == 'auto' and fresh):
             return motion.value, motion.lateral_speed, motion.yaw_rate
         return None
@@ -483,7 +494,7 @@ class FeedbackLoop:
         """
         if rate_until is None or not dt > 0.0:
             return False
-        fresh = motion.is_fresh(now, self.config.input_timeout)
+        fresh = motion.is_fresh(now, self._input_timeout)
         steer = self._held_steer(now, last, steer_rate, rate_until)
         substeps, _ = capped_substeps(dt, self.config)
         stage.advance(dt, steer, speed, self._measured_motion(motion, fresh),
@@ -492,8 +503,8 @@ class FeedbackLoop:
 
     def _odometry_stale(self, motion, now):
         """Return (ODOMETRY,) when the slip needs odometry that is stale."""
-        if self.config.slip_source == 'odometry' and not motion.is_fresh(
-                now, self.config.input_timeout):
+        if self._slip_source == 'odometry' and not motion.is_fresh(
+                now, self._input_timeout):
             return (ODOMETRY,)
         return ()
 
@@ -503,11 +514,11 @@ class FeedbackLoop:
         cfg = self.config
         wheel = self.road_wheel
         if self._advance_stage(wheel, now, last, dt, steer_rate, speed,
-                               rate_until, motion) and cfg.combined_friction:
+                               rate_until, motion) and self._combined_friction:
             self.model.set_limit_scale(wheel.limit_scale)
         stale += self._odometry_stale(motion, now)
         moment = self.model.moment
-        road_wheel_moment = wheel.moment(moment, cfg.mechanical_trail)
+        road_wheel_moment = wheel.moment(moment, self._mechanical_trail)
         goal = 0.0 if stale or not self._enabled else 1.0
         torque, self._fade, saturated = shape_output(
             road_wheel_moment, self._torque, self._fade, goal, cfg, dt)

@@ -9,6 +9,7 @@ from libc cimport math
 from steer_feedback.model.combined cimport combined_limit_scale
 from steer_feedback.model.magic_formula cimport low_speed_scale
 from steer_feedback.model.magic_formula cimport SideSlipAtLoad
+from steer_feedback.model.vehicle cimport VehicleModel
 
 cdef class VehicleTire:
     cdef public double unloaded_radius, offset_scale, _vxlow
@@ -20,6 +21,11 @@ cdef class VehicleTire:
     cpdef tuple side_slip(self, double slip_angle, vertical_load)
 
 
+@cython.locals(front=VehicleTire, rear=VehicleTire)
+cpdef bint step_vehicle(VehicleModel vehicle, tuple tires, steer_angle,
+                        speed, dt, substeps) except -1
+
+
 cdef class RoadWheel:
     cdef public double _slip, _along, relaxation_length, _slip_limit
     cdef public double _a, _b, _load, _friction, _vxlow
@@ -28,7 +34,8 @@ cdef class RoadWheel:
     cdef public bint _combined
     cdef public tuple _vehicle_tires
     cdef public object _motion  # any (u, v, r) sequence, as from source
-    cdef public object _vehicle, source, failed_steps
+    cdef public VehicleModel _vehicle
+    cdef public object source, failed_steps
     cdef public SideSlipAtLoad _evaluator
 
     @cython.locals(cos_steer=cython.double, sin_steer=cython.double,

@@ -24,6 +24,11 @@ cdef class VehicleModel:
                    change=cython.double)
     cpdef tuple _tire_slopes(self, double front_slip, double rear_slip)
 
+    @cython.locals(b=cython.double, sigma_r=cython.double,
+                   damp_f=cython.double, damp_r=cython.double,
+                   ss=cython.double)
+    cpdef tuple _speed_terms(self, double speed)
+
     @cython.locals(
         a=cython.double, b=cython.double, sigma_f=cython.double,
         sigma_r=cython.double, damp_f=cython.double, damp_r=cython.double,
