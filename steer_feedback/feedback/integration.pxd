@@ -8,6 +8,10 @@ cimport cython
 
 from steer_feedback.model.jagt cimport SteeringMomentModel
 
+cpdef substep_count(double span, double integration_step)
+
+cpdef tuple capped_substeps(double span, config)
+
 @cython.locals(driven_end=cython.double, span=cython.double)
 cpdef tuple integrate(SteeringMomentModel model, double start, double end, double steer_rate,
                       double speed, double rate_until, config)

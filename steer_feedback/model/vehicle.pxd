@@ -9,7 +9,7 @@ from libc cimport math
 cdef class VehicleModel:
     cdef public tuple _state, _inputs, _tires, _speed_values
     cdef public object _parameters, _speed_key, _previous, _outputs
-    cdef public object _front_tire, _rear_tire
+    cdef public object _front_side_slip, _rear_side_slip
     cdef public bint _mirrored
     cdef public double _a, _b, _mass, _yaw_inertia, _front_load, _rear_load
     cdef public double _sigma_front, _stiffness_front, _damping_front
@@ -49,11 +49,15 @@ cdef class VehicleModel:
         j10=cython.double, j11=cython.double, j12=cython.double,
         j13=cython.double, norm=cython.double, w0=cython.double,
         w1=cython.double, w2=cython.double, w3=cython.double,
-        inverse=cython.double, limit=cython.double)
+        inverse=cython.double, limit=cython.double, term=Py_ssize_t)
     cpdef tuple _advance(self, double cos_steer, double sin_steer,
                          double speed, double h)
 
     @cython.locals(h=cython.double, cos_steer=cython.double,
-                   sin_steer=cython.double)
+                   sin_steer=cython.double, _=Py_ssize_t,
+                   lateral_speed=cython.double, yaw_rate=cython.double,
+                   front_slip=cython.double, rear_slip=cython.double,
+                   front_force=cython.double, front_moment=cython.double,
+                   rear_force=cython.double)
     cpdef step(self, steer_angle, longitudinal_speed, dt, substeps=*,
                report=*)

@@ -268,7 +268,9 @@ class VehicleModel:
         self._speed_key = None  # _speed_terms computes afresh
         self._a, self._b = p.front_axle_distance, p.rear_axle_distance
         self._mass, self._yaw_inertia = p.mass, p.yaw_inertia
-        self._front_tire, self._rear_tire = front_tire, rear_tire
+        # each step calls these four times
+        self._front_side_slip = front_tire.side_slip
+        self._rear_side_slip = rear_tire.side_slip
         self._front_load, self._rear_load = front_load, rear_load
         (self._sigma_front, self._stiffness_front,
          self._damping_front) = front
@@ -349,7 +351,7 @@ class VehicleModel:
         (eq V4): (F(alpha) - F(-alpha)) / 2, and the same for Mz.
         """
         front_angle, rear_angle = math.atan(front_slip), math.atan(rear_slip)
-        front, rear = self._front_tire.side_slip, self._rear_tire.side_slip
+        front, rear = self._front_side_slip, self._rear_side_slip
         front_load, rear_load = self._front_load, self._rear_load
         front_force, front_moment = front(front_angle, front_load)
         rear_force = rear(rear_angle, rear_load)[0]
@@ -492,7 +494,8 @@ class VehicleModel:
                    abs(j03) + abs(j13) + abs(hss))
         if norm <= TAYLOR_LIMIT:
             w0, w1, w2, w3 = v0, v1, v2, v3
-            for inverse in INVERSES[:bisect_left(TERM_NORMS, norm)]:
+            for term in range(bisect_left(TERM_NORMS, norm)):
+                inverse = INVERSES[term]
                 v0, v1, v2, v3 = (
                     inverse * (j00 * v0 + j01 * v1 + j02 * v2 + j03 * v3),
                     inverse * (j10 * v0 + j11 * v1 + j12 * v2 + j13 * v3),
@@ -593,7 +596,11 @@ class VehicleModel:
                     raise OverflowError
             else:
                 self._outputs = None
-                if not math.isfinite(sum(self._state) + sum(self._tires)):
+                lateral_speed, yaw_rate, front_slip, rear_slip = self._state
+                front_force, front_moment, rear_force = self._tires
+                if not math.isfinite(lateral_speed + yaw_rate + front_slip
+                                     + rear_slip + front_force + front_moment
+                                     + rear_force):
                     raise OverflowError
         except (OverflowError, ValueError, ZeroDivisionError,
                 np.linalg.LinAlgError) as error:
