@@ -121,8 +121,12 @@ def wrench_cdr(stamps, frame, force_y, force_z, torque_z):
     stamps [ns] go to header.stamp, frame to header.frame_id; the other
     components are zero.  One message is serialised by rosbags' typestore
     and the rest laid out from it: the stamp right after the 4-byte
-    encapsulation header, the six doubles (force, torque) last.
+    encapsulation header, the six doubles (force, torque) last.  No
+    stamps, no messages: the typestore is not imported for none (a replay
+    without the steered axle reports no tire).
     """
+    if not len(stamps):
+        return []
     store = _typestore()
     types = store.types
     template = types['geometry_msgs/msg/WrenchStamped'](

@@ -370,3 +370,23 @@ def test_remove_output_removes_a_bag_and_nothing_else(tmp_path):
     bag_io.remove_output(tmp_path / 'b')
     assert sorted(p.name for p in tmp_path.iterdir()) == ['plain']
     assert Path(tmp_path / 'plain' / 'x.txt').exists()
+
+
+def test_no_wrench_stamps_serialise_to_no_messages_without_the_typestore():
+    # a replay without the steered axle has no tire wrenches: writing its
+    # bag must not pay for importing Jazzy's typestore
+    bag_io._typestore.cache_clear()
+    empty = np.array([], dtype=np.int64)
+    assert bag_io.wrench_cdr(empty, 'front_left_wheel', empty, empty,
+                             empty) == []
+    assert bag_io._typestore.cache_info().misses == 0
+    # one stamp: one message, through the typestore
+    one = bag_io.wrench_cdr(np.array([5], dtype=np.int64), 'w',
+                            np.array([1.0]), np.array([2.0]),
+                            np.array([3.0]))
+    assert len(one) == 1 and bag_io._typestore.cache_info().misses == 1
+    message = typestore().deserialize_cdr(one[0],
+                                          'geometry_msgs/msg/WrenchStamped')
+    assert (message.header.stamp.nanosec, message.header.frame_id,
+            message.wrench.force.y, message.wrench.force.z,
+            message.wrench.torque.z) == (5, 'w', 1.0, 2.0, 3.0)
