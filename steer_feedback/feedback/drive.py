@@ -77,8 +77,9 @@ def drive(loop, feed, kinds, values, times, fed, tick_times, fed_at_end):
     j = 0
     for k in range(count):
         j = _feed(loop, feed, kinds, values, times, j, fed[k])
-        result = loop.tick(tick_times[k])
-        _record(rows, tire_rows, k, result,
+        # the TickResult's items as an exact tuple: the compiled build
+        # reads those directly, a namedtuple's through its __getitem__
+        _record(rows, tire_rows, k, tuple(loop.tick(tick_times[k])),
                 angle.value if angle.time is not None else nan)
     _feed(loop, feed, kinds, values, times, j, fed_at_end)
     return table, tire_table
@@ -106,8 +107,8 @@ def _record(table, tire_table, k, result, angle):
         table[row, k] = result[index]
         row += 1
     table[row, k] = angle
-    table[row + 1, k] = _RATE_SOURCE_CODES.get(result[_RATE_SOURCE_INDEX],
-                                               0.0)
+    codes = _RATE_SOURCE_CODES
+    table[row + 1, k] = codes.get(result[_RATE_SOURCE_INDEX], 0.0)
     row = 0
     for index in _TIRE_INDEX:
         report = result[index]

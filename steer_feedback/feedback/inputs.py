@@ -119,7 +119,7 @@ class InputState:
         A rejected value changes nothing but the count of its reason.
         """
         limit = self.limit
-        if value.__class__ is not float and (
+        if type(value) is not float and (
                 isinstance(value, bool) or not isinstance(value, (int, float))):
             reason = 'not a number'
         elif not -limit <= value <= limit:  # also false for NaN
@@ -167,7 +167,7 @@ class InputState:
 
 def refusal(value, limit):
     """Return why a message value is refused ('not a number', ...), or None."""
-    if value.__class__ is not float and (
+    if type(value) is not float and (
             isinstance(value, bool) or not isinstance(value, (int, float))):
         return 'not a number'
     if not -limit <= value <= limit:  # also true for NaN

@@ -23,7 +23,7 @@ its last message; after that the wheel is taken as still and the twist
 decays with the held speed, exactly, in one step (eq 21 of [P]).
 """
 
-import math
+from math import ceil
 
 
 def substep_count(span, integration_step):
@@ -34,7 +34,7 @@ def substep_count(span, integration_step):
     times near 1.7e9 s (epoch stamps) carry 0.2 us of rounding, which must
     not double the count of a whole step.
     """
-    return max(1, math.ceil(span / integration_step - 1e-3))
+    return max(1, ceil(span / integration_step - 1e-3))
 
 
 def capped_substeps(span, config):

@@ -20,11 +20,12 @@ cpdef double _advance(double moment, double steer_rate, double speed,
 
 cdef class SteeringMomentModel:
     cdef public double _twist, _limit_scale, _moment_limit, _effective_limit
+    cdef public double _torsional_stiffness, _half_length
     cdef public object _tire, _params, _patch
 
     @cython.locals(stiffness=cython.double, half_length=cython.double,
                    limit=cython.double, moment=cython.double,
-                   h=cython.double)
+                   h=cython.double, _=Py_ssize_t)
     cpdef step(self, steer_rate, speed, dt, substeps=*)
     cpdef set_limit_scale(self, scale)
 

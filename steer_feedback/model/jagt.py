@@ -217,6 +217,9 @@ class SteeringMomentModel:
         self._tire = tire
         self._params = TwistParameters.from_tire(tire)
         self._patch = contact_patch(tire)
+        # what each step and moment read: K_torsion [N m/rad] and a [m]
+        self._torsional_stiffness = tire.torsional_stiffness
+        self._half_length = self._patch.half_length
         self._moment_limit = self._params.moment_limit
         self._effective_limit = self._moment_limit * self._limit_scale
         # The moment carries over (a new stiffness does not step it); a lower
@@ -233,7 +236,7 @@ class SteeringMomentModel:
         every step.  When the scaled limit drops below |M|, the contact
         patch slides at once: M is clamped to it, as set_tire does.
         """
-        if scale.__class__ is not float and (
+        if type(scale) is not float and (
                 isinstance(scale, bool)
                 or not isinstance(scale, (int, float))):
             raise ValueError(f'limit scale must be a number in [0, 1], got '
@@ -246,7 +249,7 @@ class SteeringMomentModel:
 
     def _slide_to_limit(self):
         limit = self._effective_limit
-        stiffness = self._tire.torsional_stiffness
+        stiffness = self._torsional_stiffness
         moment = stiffness * self._twist
         if moment > limit:
             self._twist = limit / stiffness
@@ -293,7 +296,7 @@ class SteeringMomentModel:
     @property
     def moment(self) -> float:
         """M_contactPatch = K_torsion beta [N m], eqs 19 and 25."""
-        return self._tire.torsional_stiffness * self._twist
+        return self._torsional_stiffness * self._twist
 
     def reset(self):
         """Return to zero twist (a relaxed tire)."""
@@ -315,11 +318,11 @@ class SteeringMomentModel:
             raise ValueError(
                 'step needs finite steer_rate and speed and a finite dt >= 0,'
                 f' got steer_rate={steer_rate!r}, speed={speed!r}, dt={dt!r}')
-        if substeps.__class__ is not int or substeps < 1:  # bool refused
+        if type(substeps) is not int or substeps < 1:  # bool refused
             raise ValueError(f'substeps must be an integer >= 1, got '
                              f'{substeps!r}')
-        stiffness = self._tire.torsional_stiffness
-        half_length, limit = self._patch.half_length, self._effective_limit
+        stiffness = self._torsional_stiffness
+        half_length, limit = self._half_length, self._effective_limit
         if limit == 0.0:  # no friction left: the patch slides freely
             self._twist = 0.0
             return 0.0

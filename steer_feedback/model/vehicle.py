@@ -572,7 +572,7 @@ class VehicleModel:
                 f'longitudinal_speed and a finite dt >= 0, got steer_angle='
                 f'{steer_angle!r}, longitudinal_speed='
                 f'{longitudinal_speed!r}, dt={dt!r}')
-        if substeps.__class__ is not int or substeps < 1:  # bool refused
+        if type(substeps) is not int or substeps < 1:  # bool refused
             raise ValueError(f'substeps must be an integer >= 1, got '
                              f'{substeps!r}')
         saved = (self._state, self._tires, self._outputs, self._inputs,
