@@ -8,7 +8,7 @@ import random
 import tracemalloc
 
 from feedback_driver import COMMANDS, DEG, drive, INPUTS, PERIOD, run
-from feedback_driver import saturated_loop, TICKS, unlimited
+from feedback_driver import saturated_loop, sine_steer, TICKS, unlimited
 from hypothesis import given, settings
 from hypothesis import strategies as st
 import pytest
@@ -429,3 +429,33 @@ def test_every_tick_result_has_every_field(changes):
     else:
         assert (last.hand_wheel, last.left, last.right) == (None, None, None)
         assert last.hand_wheel_source == 'none'
+
+
+@pytest.mark.parametrize('changes', [
+    {'input_timeout': 0.02, 'rate_source': 'angle', 'max_angle': 0.03},
+    {'rate_source': 'angle', 'rate_filter_time_constant': 0.2,
+     'max_rate': 0.05},
+    {'slip_source': 'odometry', 'mechanical_trail': 0.05},
+    {'aligning': False}, {'combined_friction': False},
+    {'steering_system': True}], ids=lambda changes: ','.join(changes))
+def test_settings_set_before_the_first_tick_are_the_settings_built_with(
+        changes):
+    # The loop keeps what ticks and messages read of its config as fields
+    # of its own: a loop told new settings must run as one built with them
+    config = unlimited(**changes)
+    angle, rate = sine_steer(2 * DEG, 2.0)
+    drives = []
+    for loop in (FeedbackLoop(config=config), FeedbackLoop(config=unlimited(
+            slip_source='model', mechanical_trail=0.01))):
+        loop.set_config(config)
+        drives.append(run(loop, 0.3, rate=rate, angle=angle, speed=5.0,
+                          odometry=lambda t: (5.0, 0.01, 0.02)
+                          if t < 0.15 else None))
+    built, told = drives
+    assert told == built
+    # the drive reaches real moments, and the settings change them
+    assert max(abs(result.road_wheel_moment) for result in built) > 0.1
+    assert built != run(FeedbackLoop(config=unlimited()), 0.3, rate=rate,
+                        angle=angle, speed=5.0,
+                        odometry=lambda t: (5.0, 0.01, 0.02)
+                        if t < 0.15 else None)
