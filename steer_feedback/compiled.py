@@ -27,8 +27,9 @@ speed takes a fifth of its time from source, the axle's a third).  The
 untyped build was slower where a tick follows a sleep, as in the live node
 at 1 kHz (about 1.3 times the time of source); the typed build is not (the
 live axle tick 88 against 111 us on the single-threaded executor, 103
-against 106 on the events executor; docs/performance.md, "Compiled or
-source").  So each process chooses:
+against 106 on the events executor, in one run; 107 against 108 and 112
+against 121 in the next; docs/performance.md, "Compiled or source").  So
+each process chooses:
 - the node's executable asks for source (`prefer('source')` in
   steer_feedback/node.py, before anything else of the package loads), a
   choice kept from the untyped build; everything else uses the build
