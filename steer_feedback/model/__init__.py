@@ -27,6 +27,7 @@ steering_system  from the steering axes to the hand wheel: ratio, efficiency,
                  assist, friction, damping, end stops
 slip             the steered wheel's velocity, slip angle and transient slip
 vehicle          single-track vehicle: the front slip without odometry
+vehicle_parameters  its parameters (the default small car)
 combined         combined friction: the side force's share shrinks M_f,lim
 
 Everything public is importable from here, as ``steer_feedback.model.X``.

@@ -32,9 +32,8 @@ Sources
      augmented by the rate (as in Sidje's Expokit, ACM TOMS 24 (1), 1998).
 [C]  Project Chrono, ChPacejkaTire.cpp (slip_from_uv): a low-speed damping
      of the tire's lateral deflection, faded out with speed.
-[OP] commaai/openpilot, selfdrive/car/interfaces.py: yaw inertia scaled
-     from a Civic's (2500 kg m^2 at 1462 kg, 2.70 m) by m L^2.
-Default vehicle: see VehicleParameters and docs/slip_and_vehicle.md.
+Default vehicle: VehicleParameters (vehicle_parameters.py, with its
+source) and docs/slip_and_vehicle.md.
 
 What is modelled
 ----------------
@@ -81,101 +80,19 @@ at 1 and 10 ms; standstill, bounds and bad input.
 """
 
 from bisect import bisect_left
-from dataclasses import dataclass
 import math
 from math import nan, pi
 from typing import NamedTuple
 
 import numpy as np
 
-from steer_feedback.model.contact_patch import GRAVITY
 from steer_feedback.model.jagt import low_speed_weight
 from steer_feedback.model.phi import INVERSES, phi_step, TAYLOR_LIMIT
 from steer_feedback.model.phi import TERM_NORMS
 from steer_feedback.model.quantities import is_finite_number
-from steer_feedback.model.slip import (check_positive,
-                                       DEFAULT_SLIP_ANGLE_LIMIT,
-                                       kinematic_slip_angle)
-
-
-@dataclass(frozen=True)
-class VehicleParameters:
-    """
-    Single-track vehicle, SI units; the defaults are a small car.
-
-    Defaults: a kei car like the Suzuki Alto HA36 (2014-): 2.46 m
-    wheelbase, 610 kg kerb mass, plus a 75 kg driver (685 kg).  The centre
-    of mass is put where each front tire carries Table I's 200 kg (1962 N,
-    a front axle load of 3924 N, 58.4 % of the weight).  Yaw inertia by
-    [OP]'s scaling of a Civic, 2500 * 685 * 2.46^2 / (1462 * 2.70^2) =
-    972 kg m^2 (m a b = 1007 kg m^2).
-
-    Attributes
-    ----------
-    mass: m [kg].
-    yaw_inertia: I_z about the centre of mass [kg m^2].
-    front_axle_distance: a, centre of mass to front axle [m].
-    rear_axle_distance: b, centre of mass to rear axle [m].
-    front_relaxation_length, rear_relaxation_length: sigma [m]; None takes
-        the tire's relaxation_length at its load or, if it has none, its
-        unloaded radius.
-    slip_angle_limit: bound on |alpha'| [rad] (eq S5).
-    low_speed_damping_ratio: damping of the tire-on-mass mode at standstill
-        [-] (eq V5; 1 is critical).
-    low_speed: speed [m/s] by which that damping has faded out.
-    mirrored_pairs: False: each axle is twice the tire as its file gives
-        it (a left tire, say, offsets and all); True: a tire and its mirror
-        image (MF-Tyre's TYRESIDE mirroring), which cancels the file's
-        ply-steer and conicity offsets, at twice the tire evaluations.
-
-    """
-
-    mass: float = 685.0
-    yaw_inertia: float = 972.0
-    front_axle_distance: float = 1.0235
-    rear_axle_distance: float = 1.4365
-    front_relaxation_length: float = None
-    rear_relaxation_length: float = None
-    slip_angle_limit: float = DEFAULT_SLIP_ANGLE_LIMIT
-    low_speed_damping_ratio: float = 1.0
-    low_speed: float = 2.5
-    mirrored_pairs: bool = False
-
-    def __post_init__(self):
-        if not isinstance(self.mirrored_pairs, bool):
-            raise ValueError(f'mirrored_pairs must be a bool, got '
-                             f'{self.mirrored_pairs!r}')
-        for name in ('mass', 'yaw_inertia', 'front_axle_distance',
-                     'rear_axle_distance', 'slip_angle_limit', 'low_speed'):
-            check_positive(name, getattr(self, name))
-        for name in ('front_relaxation_length', 'rear_relaxation_length'):
-            if getattr(self, name) is not None:
-                check_positive(name, getattr(self, name))
-        value = self.low_speed_damping_ratio
-        if isinstance(value, bool) or not isinstance(value, (int, float)) \
-                or not math.isfinite(value) or value < 0.0:
-            raise ValueError(f'low_speed_damping_ratio must be finite and '
-                             f'>= 0, got {value!r}')
-        if self.slip_angle_limit >= 0.5 * pi:
-            raise ValueError(f'slip_angle_limit must be below pi/2 rad, got '
-                             f'{self.slip_angle_limit!r}')
-
-    @property
-    def wheelbase(self) -> float:
-        """L = a + b [m]."""
-        return self.front_axle_distance + self.rear_axle_distance
-
-    @property
-    def front_axle_load(self) -> float:
-        """Front axle load at rest, m g b / L [N] (two tires)."""
-        return (self.mass * GRAVITY * self.rear_axle_distance
-                / self.wheelbase)
-
-    @property
-    def rear_axle_load(self) -> float:
-        """Rear axle load at rest, m g a / L [N] (two tires)."""
-        return (self.mass * GRAVITY * self.front_axle_distance
-                / self.wheelbase)
+from steer_feedback.model.slip import kinematic_slip_angle
+# the model's parameters, in a module of their own
+from steer_feedback.model.vehicle_parameters import VehicleParameters
 
 
 class VehicleOutputs(NamedTuple):
