@@ -20,6 +20,7 @@ cdef Py_ssize_t _feed(FeedbackLoop loop, tuple feed, list kinds,
                       list values, list times, Py_ssize_t first,
                       Py_ssize_t until) except -1
 
-@cython.locals(row=Py_ssize_t, index=Py_ssize_t, codes=dict)
+@cython.locals(row=Py_ssize_t, index=Py_ssize_t, codes=dict,
+               offset=Py_ssize_t, field=Py_ssize_t)
 cdef int _record(double[:, ::1] table, double[:, ::1] tire_table,
                  Py_ssize_t k, tuple result, double angle) except -1

@@ -33,6 +33,7 @@ its callable takes); times[j], its arrival time [s].
 from math import nan
 
 import numpy as np
+from steer_feedback.feedback.front_axle import TireReport
 from steer_feedback.feedback.inputs import ANGLE, REPORTED_RATE_SOURCES
 from steer_feedback.feedback.loop import TickResult
 
@@ -53,6 +54,8 @@ TIRE_ROWS = 2 * _TIRE_STRIDE
 _FIELD_INDEX = tuple(TickResult._fields.index(name) for name in FIELDS)
 _TIRE_INDEX = tuple(TickResult._fields.index(name)
                     for name in ('left', 'right'))
+_TIRE_FIELD_INDEX = tuple(TireReport._fields.index(name)
+                          for name in TIRE_FIELDS)
 _RATE_SOURCE_INDEX = TickResult._fields.index('rate_source')
 _RATE_SOURCE_CODES = {name: float(code)
                       for code, name in enumerate(REPORTED_RATE_SOURCES)}
@@ -114,7 +117,9 @@ def _record(table, tire_table, k, result, angle):
         report = result[index]
         if report is not None:
             tire_table[row, k] = 1.0
-            tire_table[row + 1, k] = report.side_force
-            tire_table[row + 2, k] = report.vertical_load
-            tire_table[row + 3, k] = report.steering_axis_moment
+            report = tuple(report)  # its items read directly, as above
+            offset = row
+            for field in _TIRE_FIELD_INDEX:
+                offset += 1
+                tire_table[offset, k] = report[field]
         row += _TIRE_STRIDE

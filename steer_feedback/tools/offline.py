@@ -37,8 +37,7 @@ import time
 
 import numpy as np
 from steer_feedback.feedback import FeedbackLoop, REPORTED_RATE_SOURCES
-from steer_feedback.feedback.drive import (ANGLE_KIND, drive, RATE_KIND,
-                                           ROWS, SPEED_KIND)
+from steer_feedback.feedback.drive import drive, ROWS
 from steer_feedback.messages import message_handlers
 from steer_feedback.tools.timeline import (clock_times, INPUT_KINDS,
                                            merged_inputs, periodic_until)
@@ -132,17 +131,15 @@ def _seconds(stamps, start):
 
 def _feeders(loop, contents, rejected):
     """
-    Return the feed of each kind code: feed[kind](value, now).
+    Return the feed of each message kind code: feed[kind](value, now).
 
-    The Float64 inputs go to on_angle, on_rate, on_speed (the kinds that
-    drive.drive feeds itself); a message input's value is its index, the
-    message goes through its handler of steer_feedback.messages, and what
-    it refuses is counted in rejected[topic][reason] (the loop counts the
-    Float64 refusals).
+    None for the Float64 kinds (INPUT_KINDS), which drive.drive feeds to
+    on_angle, on_rate, on_speed itself; a message input's value is its
+    index, the message goes through its handler of
+    steer_feedback.messages, and what it refuses is counted in
+    rejected[topic][reason] (the loop counts the Float64 refusals).
     """
     feed = [None] * len(INPUT_KINDS)
-    feed[ANGLE_KIND], feed[RATE_KIND], feed[SPEED_KIND] = (
-        loop.on_angle, loop.on_rate, loop.on_speed)
     handlers = message_handlers(loop)
     for topic in MESSAGE_INPUTS:
         series = contents.messages.get(topic)
