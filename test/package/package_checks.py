@@ -189,14 +189,15 @@ def _pip_resolve(requirements, version, folder):
         handle.write('\n'.join(requirements) + '\n')
     # --no-deps: each line is checked alone, and pip then allows sdists
     # with --python-version, which the few projects shipping only an
-    # sdist need.  Wheels are preferred; an sdist's metadata is built
-    # without build isolation (this venv's setuptools), so that one
-    # needing a compiler's backend fails fast, and uninstallable() flags
-    # an sdist where other Pythons get a wheel.  --dry-run with --report
+    # sdist need.  Wheels are preferred; an sdist's metadata is built in
+    # pip's own isolated environment, with the build backend its
+    # pyproject.toml asks for: this venv's setuptools (65 in a Python
+    # 3.10 venv) cannot read evdev 2.0's PEP 639 licence string, which
+    # the isolated, current setuptools can.  uninstallable() flags an
+    # sdist where other Pythons get a wheel.  --dry-run with --report
     # reads the metadata and installs nothing.
     command = [sys.executable, '-m', 'pip', 'install', '--dry-run',
                '--no-deps', '--ignore-installed', '--prefer-binary',
-               '--no-build-isolation',
                '--python-version', version, '--target',
                os.path.join(folder, f'target-{version}'),
                '--report', os.path.join(folder, f'report-{version}.json'),

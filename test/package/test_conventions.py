@@ -220,8 +220,10 @@ def test_both_requirement_files_resolve_on_each_promised_python():
     pip resolves the lines (markers decided for each version, each line
     alone) against the configured registry without installing; a pin
     whose release has left a Python behind needs an environment marker
-    and a second pin for that Python.  About 8 s, the four versions in
-    parallel; skipped, saying so, only when the registry is unreachable.
+    and a second pin for that Python.  The four versions run in
+    parallel, each sdist's metadata built in pip's isolated environment
+    (not this venv's setuptools); skipped, saying so, only when the
+    registry is unreachable.
     """
     problems = _resolve_or_skip(REQUIREMENTS)
     assert not problems, '\n'.join(problems)
