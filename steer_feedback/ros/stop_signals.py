@@ -27,20 +27,29 @@ process (signal(7): Term or Core), except:
   log pipe or a full disk must not stop the wheel.
 
 Real-time signals (SIGRTMIN..SIGRTMAX) end a process by default too, and are
-in.  No ROS import, so that the entry module can install quiet_exit before
+in.  Python names SIGSTKFLT only from 3.11; before that it is taken by its
+number, 16 on the Linux architectures that share asm-generic's numbering
+(x86, Arm, RISC-V, POWER, s390).  No ROS import, so that the entry module can install quiet_exit before
 rclpy loads.
 """
 
+import platform
 import signal
+import sys
 
 _NAMED = ('SIGHUP', 'SIGINT', 'SIGQUIT', 'SIGUSR1', 'SIGUSR2', 'SIGALRM',
           'SIGTERM', 'SIGSTKFLT', 'SIGVTALRM', 'SIGPROF', 'SIGXCPU', 'SIGIO',
           'SIGPWR', 'SIGEMT', 'SIGLOST')
 _REALTIME = tuple(range(signal.SIGRTMIN, signal.SIGRTMAX + 1)) if hasattr(
     signal, 'SIGRTMIN') else ()
+_GENERIC_LINUX = ('x86_64', 'i686', 'aarch64', 'armv7l', 'armv8l', 'riscv64',
+                  'ppc64le', 's390x')
+_STKFLT_BY_NUMBER = {16} if (
+    not hasattr(signal, 'SIGSTKFLT') and sys.platform.startswith('linux')
+    and platform.machine() in _GENERIC_LINUX) else set()
 STOP_SIGNALS = tuple(sorted(
     {getattr(signal, name) for name in _NAMED if hasattr(signal, name)}
-    | set(_REALTIME)))
+    | _STKFLT_BY_NUMBER | set(_REALTIME)))
 
 
 def install(handler):
