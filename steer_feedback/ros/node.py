@@ -201,6 +201,10 @@ class SteerFeedbackNode(IntakeNode):
         self._stalled_since = None  # when the watchdog began to fade
         self._stall_faded = None  # its latest fade
         self._stall_fading = False  # it had a torque to fade
+        # The steady seconds of no tick and no input after which the
+        # watchdog fades: None for input.timeout, the node's own rule; a
+        # test that steps /clock itself sets math.inf.
+        self.stall_timeout = None
         self._timer = self.create_timer(1.0 / self._rate_hz, self._on_tick)
         # Diagnostics on the steady clock: they report even when a
         # simulated /clock stops.
@@ -480,7 +484,8 @@ class SteerFeedbackNode(IntakeNode):
         if not self._sim_time:
             return  # the timer is on the steady clock itself
         now = time.perf_counter()
-        timeout = self.loop.config.input_timeout
+        timeout = (self.loop.config.input_timeout if self.stall_timeout is None
+                   else self.stall_timeout)
         if now - self._last_tick < WATCHDOG_PERIOD:
             return
         # No tick lately: take what came, to know whether inputs still do.

@@ -5,6 +5,7 @@
 
 import contextlib
 import json
+import math
 import signal
 import subprocess
 import sys
@@ -149,6 +150,14 @@ class SimClock:
     def __init__(self, peer, node, timeout=10.0):
         self.peer, self.node, self.timeout = peer, node, timeout
         self.now = None
+        # The node's steady-clock watchdog fades the torque when no /clock
+        # step comes for input.timeout of wall time; test_clock_stall tests
+        # it, with a node of its own.  Here the steps are the test's, and a
+        # loaded machine can pause this process between two of them for
+        # longer than that: the watchdog's fade is turned off (it still
+        # takes parameters between ticks), so that every torque is the
+        # stepped tick's.
+        node.stall_timeout = math.inf
 
     def _handled(self, key):
         state = self.node.loop.inputs[key]
