@@ -12,8 +12,12 @@
       # Magic Formula tire at speed; relative: to the package share dir
       property_file: config/tires/paper_145_60R13.tir
       relaxation_length: 0.0       # m, 0: from the property file
+      # road mu the .tir data stand on: LMUY x road mu / this.  0.7, the
+      # shipped road's: there the tire is as its file gives it (its own
+      # peak mu_y is 0.878; docs/magic_formula.md, "The road's friction")
+      file_friction_coefficient: 0.7
     road:
-      friction_coefficient: 0.7
+      friction_coefficient: 0.7    # Table I; contact patch (eq 8) and LMUY
     loop:
       rate_hz: 1000.0              # Hz, one torque message per tick
       executor: events             # events | single (start-up only)

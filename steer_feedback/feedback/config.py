@@ -119,6 +119,8 @@ class FeedbackConfig:
         The side force's share of the friction ellipse shrinks M_f,lim.
     tire_file : str
         .tir file of the steered tire; relative: to the package share.
+    file_friction_coefficient : float
+        Road mu the tire files stand on: LMUY x road mu / this [-].
     relaxation_length : float
         Lateral relaxation length; 0: the file's (else its R0) [m].
     slip_source : str
@@ -295,6 +297,7 @@ class FeedbackConfig:
     combined_friction: bool = flag(True)
     # .tir file of the steered tire; relative: to the package share
     tire_file: str = text(SHIPPED_TIRE)
+    file_friction_coefficient: float = quantity(0.7, '', 0.01, 3.0)
     # m, lateral relaxation length; 0: the file's (else its R0)
     relaxation_length: float = quantity(0.0, 'm', 0.0, 5.0)
     # 'auto' (odometry while fresh, else model), 'odometry' or 'model'
@@ -396,8 +399,7 @@ class FeedbackConfig:
     # joint of handwheel/joint_states that is the device's wheel
     hand_wheel_joint: str = text('hand_wheel')
     # rad, |hand-wheel angle| accepted from the device (two turns)
-    max_hand_wheel_angle: float = quantity(4.0 * math.pi, 'rad', 0.01,
-                                           1000.0)
+    max_hand_wheel_angle: float = quantity(4.0 * math.pi, 'rad', 0.01, 1000.0)
     # rad/s, |hand-wheel rate| accepted from the device
     max_hand_wheel_rate: float = quantity(60.0, 'rad/s', 0.01, 1.0e4)
     joy_axis: int = quantity(-1, '', -1, 1000)
@@ -422,12 +424,10 @@ class FeedbackConfig:
     # Read and checked in __post_init__: the tires and the vehicle.
     front_tire: object = field(init=False, repr=False, compare=False)
     rear_tire: object = field(init=False, repr=False, compare=False)
-    vehicle: VehicleParameters = field(init=False, repr=False,
-                                       compare=False)
+    vehicle: VehicleParameters = field(init=False, repr=False, compare=False)
     # Built in __post_init__ (static_front_axle_load: the stage sets it
     # from the tire's vertical load).
-    axle_geometry: AxleGeometry = field(init=False, repr=False,
-                                        compare=False)
+    axle_geometry: AxleGeometry = field(init=False, repr=False, compare=False)
     steering: SteeringSystemParameters = field(init=False, repr=False,
                                                compare=False)
 

@@ -33,7 +33,8 @@ this stage does, in order (docs/steering_system.md):
    y = +-track/2 (eqs S1-S2 of model/slip.py, with r x the lever arm),
    along and across its own road-wheel angle, and the exact step of the
    transient slip (eq S4) over the relaxation length.
-5. Each tire's forces.  The left tire is the .tir file's, the right its
+5. Each tire's forces.  The left tire is the .tir file's on the road of
+   tire.friction_coefficient (tire_files.road_tires), the right its
    mirror image (MF-Tyre's TYRESIDE: F(alpha) -> -F(-alpha), M_z
    likewise), each at its own load: between evaluators on a 1 % grid of
    the static load, linearly (the Magic Formula is smooth in F_z; the
@@ -62,6 +63,7 @@ from steer_feedback.feedback.road_wheel import (configure_vehicle,
                                                 STEER_ANGLE_LIMIT,
                                                 step_vehicle,
                                                 taken_over_state)
+from steer_feedback.feedback.tire_files import road_tires
 from steer_feedback.model import SteeringSystem, VehicleModel
 from steer_feedback.model.axle import (axle_kinematics, steering_axis_moment,
                                        wheel_loads)
@@ -163,12 +165,16 @@ class _LimitByLoad:
         return low + (position - index) * (shares[index + 1] - low)
 
 
-_LIMITS = {}  # TireParameters -> _LimitByLoad, the latest few
+_LIMITS = {}  # TireParameters at mu 1 -> _LimitByLoad, the latest few
 
 
 def limit_by_load(tire):
     """
     Return M_f,lim(F_z) / M_f,lim(static load) of a tire, kept per tire.
+
+    Eq 8 is linear in mu, so the share does not depend on the road: one
+    table serves every friction_coefficient of a tire (a mu ramp costs no
+    new table).
 
     Parameters
     ----------
@@ -182,11 +188,12 @@ def limit_by_load(tire):
         that the node computes it off the ticks before a change.
 
     """
-    found = _LIMITS.get(tire)
+    key = replace(tire, friction_coefficient=1.0)
+    found = _LIMITS.get(key)
     if found is None:
         if len(_LIMITS) >= 8:
             _LIMITS.clear()
-        found = _LIMITS[tire] = _LimitByLoad(tire)
+        found = _LIMITS[key] = _LimitByLoad(tire)
     return found
 
 
@@ -215,7 +222,7 @@ class FrontAxle:
 
     def configure(self, config, tire):
         """Take new settings or contact-patch tire; the state carries over."""
-        front = config.front_tire
+        front = road_tires(config, tire.friction_coefficient)[0]
         load, pressure = tire.vertical_load, tire.pressure
         self._geometry = replace(config.axle_geometry,
                                  static_front_axle_load=2.0 * load)
@@ -226,7 +233,7 @@ class FrontAxle:
         evaluator = front.at_load(load, pressure)
         self._friction = evaluator.friction_coefficient
         self._vxlow = evaluator.vxlow
-        settings = configure_vehicle(self._vehicle, config, load, pressure)
+        settings = configure_vehicle(self._vehicle, config, tire)
         self._vehicle, self._vehicle_tires = settings.vehicle, settings.tires
         self.relaxation_length = settings.relaxation_length
         self._slip_limit = settings.slip_limit

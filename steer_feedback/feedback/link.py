@@ -28,7 +28,8 @@ SlowBlend    a slow input (the vehicle's speed) that arrives late is not
              linear ramp from the value in use over input.link_blend_time
 FrictionBlend  the road's friction coefficient (road.friction_coefficient,
              set from the vehicle side) likewise, in steps of at most
-             FRICTION_STEP: a new tire costs the loop two contact patches
+             FRICTION_STEP: each step is a new tire for the two contact
+             patches (eq 8) and the stages' Magic Formula (its LMUY)
 LinkBlends   both, as FeedbackLoop holds them (FeedbackLoop.link): its
              hooks in set_tire and in the tick
 
@@ -42,7 +43,8 @@ import math
 from typing import NamedTuple
 
 # s, the longest interval between two friction coefficients applied
-# during a ramp: each costs two SteeringMomentModel.set_tire (0.3 ms).
+# during a ramp: each costs two SteeringMomentModel.set_tire (0.3 ms) and
+# the stages' new road (FeedbackLoop.set_tire).
 FRICTION_STEP = 0.01
 
 
@@ -324,7 +326,7 @@ class LinkBlends:
         """Return the tire to apply now (FrictionBlend.begin)."""
         return self.friction.begin(current, tire)
 
-    def tick(self, now, speed, models):
+    def tick(self, now, speed, apply_tire):
         """
         Apply the ramps at the start of a tick; return the speed to use.
 
@@ -334,8 +336,9 @@ class LinkBlends:
             The loop's time [s].
         speed : float
             The speed the inputs hold [m/s].
-        models : tuple
-            The SteeringMomentModels whose tire follows the mu ramp.
+        apply_tire : callable
+            Takes the TireParameters along the mu ramp, when one is due:
+            the contact patches and the stages' road follow it.
 
         Returns
         -------
@@ -347,6 +350,5 @@ class LinkBlends:
             return speed
         tire = self.friction.due(now)
         if tire is not None:
-            for model in models:
-                model.set_tire(tire)
+            apply_tire(tire)
         return self.speed.blend(speed, now)

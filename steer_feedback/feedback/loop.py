@@ -76,7 +76,8 @@ class _Tick(NamedTuple):
 
 def _stage_settings(config):
     """Return what RoadWheel.configure takes from a config."""
-    return (config.front_tire, config.rear_tire, config.vehicle,
+    return (config.front_tire, config.rear_tire,
+            config.file_friction_coefficient, config.vehicle,
             config.relaxation_length, config.front_axle_distance,
             config.rear_axle_distance, config.combined_friction)
 
@@ -172,6 +173,13 @@ class FeedbackLoop(LoopInputs):
         self.road_wheel.configure(self.config, self.model.tire)
         self.axle.configure(self.config, self.model.tire)
 
+    def _ramp_tire(self, tire):
+        """Take a step of a mu ramp: the patches and the stage in use."""
+        self.model.set_tire(tire)
+        self.right_model.set_tire(tire)
+        stage = self.axle if self.config.steering_system else self.road_wheel
+        stage.configure(self.config, self.model.tire)  # the other: later
+
     def set_config(self, config: FeedbackConfig):
         """
         Take new settings between ticks.
@@ -225,7 +233,9 @@ class FeedbackLoop(LoopInputs):
             self.road_wheel.reset()  # switched on: from a relaxed tire
         if old is not None and (config.steering_system
                                 != old.steering_system):
-            # from relaxed tires: the two patches start alike
+            # the road of a mu ramp's steps; from relaxed tires: the two
+            # patches start alike
+            self.road_wheel.configure(config, self.model.tire)
             self.model.reset()
             self.right_model.reset()
             self.axle.reset()
@@ -344,7 +354,7 @@ class FeedbackLoop(LoopInputs):
                                derived_rate=self._angle_rate.rate,
                                config=cfg, now=now)
         sample = sample._replace(speed=self.link.tick(  # a late speed ramps
-            now, sample.speed, (self.model, self.right_model)))
+            now, sample.speed, self._ramp_tire))
         steps = self._integrate(last, now, dt, sample)
         motion = self._motion_state()
         hand = self._hand_wheel_motion(now)

@@ -32,8 +32,11 @@ stage, once a tick (docs/model.md, "Road feel at every speed"):
    odometry it starts from the measured motion and the current slip, so
    a change of source moves no force.
 2. The forces.  The Magic Formula at tire.vertical_load and tire.pressure
-   (the .tir file's ISO-W axes are the wheel's REP 103 axes, x along the
-   wheel's heading, y left, z up), with the low-speed reduction of the
+   on the road of tire.friction_coefficient (tire_files.road_tires: LMUY
+   x road mu / tire.file_friction_coefficient, the vehicle model's tires
+   too; the contact patch's eq 8 takes the same mu), in the .tir file's
+   ISO-W axes, which are the wheel's REP 103 axes (x along the wheel's
+   heading, y left, z up), with the low-speed reduction of the
    offsets below VXLOW (model.low_speed_scale).  The steered axle carries
    the file's tire and its mirror image (MF-Tyre's TYRESIDE mirroring:
    F(alpha) -> -F(-alpha), M_z likewise), so the forces per tire are the
@@ -64,6 +67,7 @@ stage, once a tick (docs/model.md, "Road feel at every speed"):
 import math
 from typing import NamedTuple
 
+from steer_feedback.feedback.tire_files import road_tires
 from steer_feedback.model.combined import combined_limit_scale
 from steer_feedback.model.mf_equations import low_speed_scale
 from steer_feedback.model.slip import advance_transient_slip
@@ -118,17 +122,20 @@ class VehicleSettings(NamedTuple):
     slip_limit: float  # tan of config.vehicle.slip_angle_limit
 
 
-def configure_vehicle(vehicle, config, load, pressure):
+def configure_vehicle(vehicle, config, tire):
     """
     Return the VehicleSettings of a stage for config (FeedbackConfig).
 
     vehicle: the stage's VehicleModel, reconfigured in place so that its
-    state carries over, or None for a new one.  The relaxation length is
-    config.relaxation_length, else the front tire's at the load and
-    pressure, else its unloaded radius.
+    state carries over, or None for a new one.  tire: the contact-patch
+    TireParameters, whose road (friction_coefficient) the vehicle's tires
+    roll on (road_tires).  The relaxation length is
+    config.relaxation_length, else the front tire's at the tire's load
+    and pressure, else its unloaded radius.
     """
-    front = config.front_tire
-    tires = VehicleTire(front), VehicleTire(config.rear_tire)
+    load, pressure = tire.vertical_load, tire.pressure
+    front, rear = road_tires(config, tire.friction_coefficient)
+    tires = VehicleTire(front), VehicleTire(rear)
     if vehicle is None:
         vehicle = VehicleModel(*tires, config.vehicle)
     else:
@@ -219,10 +226,10 @@ class RoadWheel:
 
         The slip and the vehicle's motion carry over.
         """
-        front = config.front_tire
+        front = road_tires(config, tire.friction_coefficient)[0]
         load, pressure = tire.vertical_load, tire.pressure
         evaluator = front.at_load(load, pressure)
-        settings = configure_vehicle(self._vehicle, config, load, pressure)
+        settings = configure_vehicle(self._vehicle, config, tire)
         self._vehicle, self._vehicle_tires = settings.vehicle, settings.tires
         self._evaluator, self._load = evaluator, load
         self._friction = evaluator.friction_coefficient

@@ -24,9 +24,14 @@ and checked once per distinct path string and kept; a file that cannot be
 used raises the reader's one-line TirError (a ValueError) and is not kept,
 so a corrected file is read again.
 
+road_tire gives a file's tire on the road of the contact patch: its LMUY
+scaled by road.friction_coefficient / tire.file_friction_coefficient
+(docs/magic_formula.md, "The road's friction"), one object per tire and
+scale, so that the stages and their caches see the same tire each time.
+
 check_at_load evaluates the steered tire of a FeedbackConfig where the
-stages will evaluate it (at the contact-patch load), so that a coefficient
-set that is accepted also evaluates at every tick.
+stages will evaluate it (at the contact-patch load and on its road), so
+that a coefficient set that is accepted also evaluates at every tick.
 """
 
 import functools
@@ -50,6 +55,8 @@ _LOG = logging.getLogger(PACKAGE)  # the reader's notes, once per file
 _LOAD_SHARES = (0.25, 0.5, 1.0, 1.5, 2.0)
 _SLIP_ANGLES = (-1.5, -0.5, -0.1, -0.01, 0.0, 0.01, 0.1, 0.5, 1.5)
 _AT_LOAD = {}  # (tire, load, pressure) -> None or the reason
+_ON_ROAD = {}  # (file's tire, LMUY scale) -> the tire on that road
+_ON_ROAD_KEPT = 32
 
 
 @functools.lru_cache(maxsize=1)
@@ -90,13 +97,73 @@ def load_tire(path: str) -> MagicFormulaTire:
     return tire
 
 
+def road_tire(tire, road_friction, file_friction):
+    """
+    Return a file's tire on a road: LMUY x road_friction / file_friction.
+
+    The Magic Formula's friction follows the road as the contact patch's
+    does (eq 8 takes road_friction itself): on the surface the file's data
+    stand on (file_friction) the file's tire is unchanged.  Kept per tire
+    and scale (the latest few), so a scale seen before costs a lookup.
+
+    Parameters
+    ----------
+    tire : model.MagicFormulaTire
+        The tire as its file gives it.
+    road_friction : float
+        road.friction_coefficient, the road's mu [-].
+    file_friction : float
+        tire.file_friction_coefficient, the mu [-] of the surface the
+        file's coefficients were measured on.
+
+    Returns
+    -------
+    model.MagicFormulaTire
+        tire itself when the two are equal, else the scaled tire.
+
+    """
+    scale = road_friction / file_friction
+    if scale == 1.0:
+        return tire
+    key = (tire, scale)
+    found = _ON_ROAD.get(key)
+    if found is None:
+        if len(_ON_ROAD) >= _ON_ROAD_KEPT:
+            _ON_ROAD.clear()
+        found = _ON_ROAD[key] = tire.with_friction_scale(scale)
+    return found
+
+
+def road_tires(config, road_friction):
+    """
+    Return the (front, rear) tires of a FeedbackConfig on a road.
+
+    Parameters
+    ----------
+    config : FeedbackConfig
+        Its front_tire, rear_tire and file_friction_coefficient [-].
+    road_friction : float
+        road.friction_coefficient [-].
+
+    Returns
+    -------
+    tuple of model.MagicFormulaTire
+        road_tire of each.
+
+    """
+    file_friction = config.file_friction_coefficient
+    return (road_tire(config.front_tire, road_friction, file_friction),
+            road_tire(config.rear_tire, road_friction, file_friction))
+
+
 def check_at_load(tire, config):
     """
     Refuse a steered tire whose forces fail at the contact-patch load.
 
     What the stages evaluate at every tick, evaluated once here: the peak
-    friction mu_y = D_y / F_z at tire.vertical_load and tire.pressure (the
-    combined friction limit and the side force's B_y divide by it), F_y and
+    friction mu_y = D_y / F_z at tire.vertical_load and tire.pressure, on
+    the road of tire.friction_coefficient (road_tire; the combined friction
+    limit and the side force's B_y divide by it), F_y and
     M_z at 0.25-2 times that load over |alpha| <= 1.5 rad, and the combined
     limit scale at each (model.combined_limit_scale).  A coefficient set
     that passes evaluates; one that does not is refused naming the file's
@@ -115,7 +182,7 @@ def check_at_load(tire, config):
         ParameterError naming ``tire_file`` when the tire fails.
 
     """
-    front = config.front_tire
+    front = road_tires(config, tire.friction_coefficient)[0]
     key = (front, tire.vertical_load, tire.pressure)
     if key not in _AT_LOAD:
         if len(_AT_LOAD) > 64:

@@ -98,6 +98,7 @@ load, pressure and scaling dependence against the formulas written out by
 hand, arrays against scalars, and the shipped file's figures.
 """
 
+from dataclasses import replace
 import math
 
 from steer_feedback.model.mf_equations import (_load_terms, _prepare,
@@ -354,6 +355,40 @@ class MagicFormulaTire:
     def vxlow(self) -> float:
         """VXLOW [m/s]: below it the low-speed reduction acts."""
         return self._params.vxlow
+
+    def with_friction_scale(self, scale: float) -> 'MagicFormulaTire':
+        """
+        Return this tire on another road: LMUY multiplied by scale.
+
+        Pacejka (2012) sec. 4.3.2 gives the user scaling factor LMUY (mu_y,
+        4.E23, and where the equations divide by it or multiply by it:
+        S_Vy 4.E29, B_t 4.E40, B_r 4.E45, D_r 4.E47) for a road whose
+        friction differs from the one the coefficients were measured on;
+        scale is that road's friction over the measurement surface's.
+        LMUX, the longitudinal one, is not used by pure side slip.
+
+        Parameters
+        ----------
+        scale : float
+            The factor on the file's LMUY [-], finite and > 0.
+
+        Returns
+        -------
+        MagicFormulaTire
+            This tire itself when scale is 1, else a new tire (same
+            path) whose LMUY is scale x the file's.  ValueError for a
+            scale that is not a positive finite number.
+
+        """
+        if not (isinstance(scale, (int, float)) and math.isfinite(scale)
+                and scale > 0.0):
+            raise ValueError(f'friction scale must be finite and > 0, got '
+                             f'{scale!r}')
+        if scale == 1.0:
+            return self
+        params = self._params
+        return MagicFormulaTire(replace(params, lmuy=params.lmuy * scale),
+                                path=self._path)
 
     def at_load(self, vertical_load, pressure=None) -> SideSlipAtLoad:
         """

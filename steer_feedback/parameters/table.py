@@ -126,7 +126,10 @@ PARAMETERS = {
         'tire', 'torsional_stiffness',
         'torsional stiffness K_torsion of the tire'),
     'road.friction_coefficient': _spec(
-        'tire', 'friction_coefficient', 'tire-road friction coefficient mu'),
+        'tire', 'friction_coefficient', 'tire-road friction coefficient mu: '
+        'the contact patch friction of eq 8 and, over '
+        'tire.file_friction_coefficient, the scale of the Magic Formula '
+        'friction LMUY'),
     'loop.rate_hz': _spec(
         'node', 'rate_hz', 'timer rate; one torque message per tick'),
     'loop.executor': _spec(
@@ -182,6 +185,13 @@ PARAMETERS = {
         'config', 'tire_file', 'Magic Formula .tir property file of the '
         'steered tire; a relative path is taken against the package share '
         'directory'),
+    'tire.file_friction_coefficient': _spec(
+        'config', 'file_friction_coefficient', 'road friction coefficient mu '
+        'of the surface the coefficients of tire.property_file (and '
+        'vehicle.rear_tire_file) were measured on: the Magic Formula '
+        'friction LMUY is scaled by road.friction_coefficient / this, so a '
+        'slippery road lowers the side force as it lowers M_f,lim; 0.7, '
+        'the shipped road, leaves the shipped tire as its file gives it'),
     'tire.relaxation_length': _spec(
         'config', 'relaxation_length', 'lateral relaxation length of the '
         'steered tire; 0: from tire.property_file at tire.vertical_load '

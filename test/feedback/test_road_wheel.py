@@ -14,6 +14,7 @@ import pytest
 from scipy import integrate
 from steer_feedback.feedback import FeedbackConfig, FeedbackLoop
 from steer_feedback.feedback.inputs import ODOMETRY
+from steer_feedback.feedback.tire_files import road_tires
 from steer_feedback.model import (moment_rate, SteeringMomentModel,
                                   TireParameters, TwistParameters)
 from steer_feedback.model.combined import combined_limit_scale
@@ -380,8 +381,9 @@ def at_speed_invariants(loop, result):
         - loop.config.mechanical_trail * result.lateral_force,
         rel=1e-12, abs=1e-9)
     assert abs(result.slip_angle) <= 80 * DEG + 1e-12
-    peak = loop.config.front_tire.at_load(
-        loop.model.tire.vertical_load, loop.model.tire.pressure).peak_force
+    tire = loop.model.tire  # the file's tire on this road (its LMUY)
+    peak = road_tires(loop.config, tire.friction_coefficient)[0].at_load(
+        tire.vertical_load, tire.pressure).peak_force
     assert abs(result.lateral_force) <= 2.0 * peak
 
 
