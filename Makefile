@@ -69,7 +69,7 @@ clean:
 # system at the hand wheel (parking, weave, lanechange), from the shipped
 # parameters (see docs/results.md); about a minute.
 .PHONY: figures
-FIGURES := fig7 fig8 fig9 wvlow tire speeds centring80 combined parking weave lanechange
+FIGURES := fig7 fig8 fig9 wvlow tire speeds centring80 combined parking weave lanechange grip
 figures: venv
 	@for name in $(FIGURES); do \
 	  $(PY) -m steer_feedback.plot --paper $$name \

@@ -23,9 +23,9 @@ plot --paper fig7|fig8|fig9|wvlow -o FILE.png
     Writes the paper's scenario bags, replays them offline with the paper's
     model alone (model.aligning false) and plots them (wvlow: the
     comparison with Pacejka's weighting, from the models).
-plot --paper tire|speeds|centring80|combined|parking|weave|lanechange ...
-    The tire at speed (tools.figures_at_speed) and the steering system at
-    the hand wheel (tools.figures_steering), from FeedbackLoop.
+plot --paper tire|speeds|centring80|combined|parking|weave|lanechange|grip
+    The tire at speed, the steering system at the hand wheel and the road's
+    grip (tools.figures_at_speed, figures_steering, figures_grip).
 
 Every moment panel also shows Pacejka's alternative (eq 26 of [P]): the
 van der Jagt moment without decay, weighted by w_Vlow(V), computed with
@@ -46,7 +46,7 @@ import numpy as np
 from steer_feedback.model import decay_rate, SteeringMomentModel
 from steer_feedback.model.jagt import low_speed_weight, WeightedJagtModel
 from steer_feedback.tools import figures_at_speed, figures_at_speed_plots
-from steer_feedback.tools import figures_steering
+from steer_feedback.tools import figures_grip, figures_steering
 from steer_feedback.tools import scenario as scenario_mod
 from steer_feedback.tools.bag_io import read_inputs
 from steer_feedback.tools.errors import node_settings, run_command, ToolError
@@ -61,7 +61,7 @@ from steer_feedback.topics import SPEED_TOPIC, TORQUE_TOPIC
 
 V_LOW = 2.5  # m/s, Pacejka's V_low of eq 26 used here (9 km/h)
 PAPER = (('fig7', 'fig8', 'fig9', 'wvlow') + figures_at_speed.FIGURES
-         + figures_steering.FIGURES)
+         + figures_steering.FIGURES + figures_grip.FIGURES)
 FIG8_SECTIONS = ((0.0, 2.0, 'pivot steering'), (2.0, 3.5, 'accelerating'),
                  (3.5, 4.5, 'steering at 10 km/h'),
                  (4.5, 6.0, 'steer and speed held'))
@@ -279,8 +279,7 @@ def figure_loop(runs, tire=None, title=None):
     norm = plt.Normalize(0.0, top)
     from matplotlib.colors import ListedColormap
     # viridis without its pale yellow end, which vanishes on white
-    cmap = ListedColormap(plt.get_cmap('viridis')(
-        np.linspace(0.0, 0.82, 256)))
+    cmap = ListedColormap(plt.get_cmap('viridis')(np.linspace(0.0, 0.82, 256)))
     for ax, run in zip(axes.flat, runs):
         t, moment = run.moment
         angle = run.steer_angle_at(t) / RAD_PER_DEG
@@ -446,6 +445,8 @@ def paper_figure(name, settings, low_speed=V_LOW):
         return figures_at_speed_plots.at_speed_figure(name, settings)
     if name in figures_steering.FIGURES:
         return figures_steering.steering_figure(name, settings)
+    if name in figures_grip.FIGURES:
+        return figures_grip.grip_figure(name, settings)
     tire = settings[0]
     if name == 'wvlow':
         fig = figure_wvlow(tire, low_speed)
