@@ -29,8 +29,8 @@ process (signal(7): Term or Core), except:
 Real-time signals (SIGRTMIN..SIGRTMAX) end a process by default too, and are
 in.  Python names SIGSTKFLT only from 3.11; before that it is taken by its
 number, 16 on the Linux architectures that share asm-generic's numbering
-(x86, Arm, RISC-V, POWER, s390).  No ROS import, so that the entry module can install quiet_exit before
-rclpy loads.
+(x86, Arm, RISC-V, POWER, s390).  No ROS import, so that the entry module
+can install quiet_exit before rclpy loads.
 """
 
 import platform
