@@ -132,6 +132,122 @@ def fit_tables(report):
     return lines
 
 
+def _terms(best):
+    """Return a term_ceiling entry as 'R² (gain; trail; friction; ...)'."""
+    return (f'{_number(best.get("r2"))} ({_number(best.get("gain"), 2)}; '
+            f'{_number(best.get("trail"), 3)}; '
+            f'{_number(best.get("friction"), 2)}; '
+            f'{_number(best.get("damping"), 2)})')
+
+
+def _which(bands):
+    """Return 'at A, B and C m/s' of the bands, or 'in no judged band'."""
+    spans = [_span(band) for band in bands]
+    if not spans:
+        return 'in no judged band'
+    return 'at ' + ' and '.join([', '.join(spans[:-1]), spans[-1]]
+                                if len(spans) > 1 else spans) + ' m/s'
+
+
+def _slow_verdicts(report, ceiling, fast):
+    """Return the slow tables' findings per judged band, one sentence."""
+    rows = [(band, part, best, quick) for band, part, best, quick in zip(
+        report['bands'], report['slow']['bands'], ceiling, fast)
+        if band['judged']]
+
+    def holds(test):
+        return _which([row[0] for row in rows if test(*row)])
+
+    def reaches(band, best):
+        return (best.get('r2') is not None
+                and best['r2'] >= band['baseline_r2_angle_rate'] - MARGIN)
+
+    return [
+        'The fitted model beats the centring line '
+        + holds(lambda band, part, *_: band['r2']
+                > part['baseline_r2_centring'])
+        + "; the fit's terms fitted to the band alone come within 0.05 "
+        'of the angle+rate line ' + holds(lambda band, _, best, __:
+                                          reaches(band, best))
+        + ', and not ' + holds(lambda band, _, best, __:
+                               not reaches(band, best))
+        + "; less the slow parts, the terms beat the band's own line "
+        + holds(lambda band, part, _, quick: quick.get('r2') is not None
+                and quick['r2'] > part['fast_band_line_r2_angle_rate'])
+        + '.']
+
+
+def slow_tables(report):
+    """
+    Return the slow part's tables and the lines' coefficients as markdown.
+
+    Parameters
+    ----------
+    report : dict
+        The fit's report, with its slow part (fit_slow.slow_part and
+        term_ceiling's, as fit_solve.report gives them).
+
+    Returns
+    -------
+    list of str
+        Per judged band, as measured: the mean torque and angle, the
+        slow part's share, the fit's and the angle-and-rate line's bias,
+        the R^2 of the fit, of the lines and of the fit's terms fitted to
+        the band alone; then less the slow parts: the band's own line
+        and the terms again; then the whole drive's line coefficients.
+
+    """
+    slow = report['slow']
+    window = f'{slow["window_s"]:g} s'
+    count = len(slow['bands'])
+    ceiling = slow.get('term_ceiling') or [{}] * count
+    fast = slow.get('fast_term_ceiling') or [{}] * count
+    terms = ("the fit's terms fitted to the band alone: R² (gain; trail "
+             '[m]; felt friction [N·m]; felt damping [N·m·s/rad])')
+    lines = ['| speed [m/s] | mean torque [N·m] at mean angle [deg] | '
+             f"share of the band's sum of squares in its slow part ({window}"
+             ') | bias of the fit; of the angle+rate line [N·m] (share '
+             "of the band's sum of squares) | R² fit | R² angle+rate "
+             f'line | R² centring line | {terms} |',
+             '|---|---|---|---|---|---|---|---|']
+    faster = [f'| speed [m/s] | R² angle+rate line fitted to the band '
+              f'alone | {terms} |', '|---|---|---|']
+    for part, band, best, quick in zip(slow['bands'], report['bands'],
+                                       ceiling, fast):
+        if not band['judged']:
+            continue
+        lines.append(
+            f'| {_span(band)} | {part["mean_torque"]:+.3f} at '
+            f'{math.degrees(part["mean_angle"]):+.2f} | '
+            f'{_number(part["slow_share"], 2)} | {part["bias"]:+.3f} '
+            f'({_number(part["bias_share"], 2)}); '
+            f'{part["baseline_bias_angle_rate"]:+.3f} '
+            f'({_number(part["baseline_bias_share_angle_rate"], 2)}) | '
+            f'{_number(band["r2"])} | '
+            f'{_number(band["baseline_r2_angle_rate"])} | '
+            f'{_number(part["baseline_r2_centring"])} | {_terms(best)} |')
+        faster.append(
+            f'| {_span(band)} | '
+            f'{_number(part["fast_band_line_r2_angle_rate"])} | '
+            f'{_terms(quick)} |')
+
+    def line(coefficients):
+        a, b, c = coefficients
+        return (f'{a:+.3f} N·m {b:+.2f} N·m/rad × angle {c:+.2f} N·m·s/rad'
+                ' × rate')
+
+    return [
+        *lines, '', *_slow_verdicts(report, ceiling, fast), '',
+        f'Less the slow parts ({window}) of the torque, the angle and '
+        'each term:', '', *faster, '',
+        'The angle+rate line over the whole drive: '
+        f'{line(slow["line_coefficients"])}; fitted to the torque and the '
+        'angle less their slow parts: '
+        f'{line(slow["fast_line_coefficients"])}; with its angle '
+        'coefficient held at zero or above (the centring line): '
+        f'{line(slow["centring_coefficients"])}.']
+
+
 def value_table(report, start):
     """
     Return the fitted values against the start and the references.
@@ -239,7 +355,8 @@ def _generated(report, start, load, factors, cross=None):
                + f' --params-file {CAR} -o fitted.yaml --json fit.json'
                f' --plot {FIGURE}')
     lines = [BEGIN, '', '```sh', command, '```', '', *fit_tables(report),
-             '', *value_table(report, start), '']
+             '', *value_table(report, start), '', *slow_tables(report),
+             '']
     if scale is not None:
         rest, fast = factors
         lines += [f"The assist scale {scale:.3g} makes the map's factor "

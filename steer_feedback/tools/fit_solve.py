@@ -40,6 +40,7 @@ from steer_feedback.tools.fit_model import (AFTER_LOOP, ASSIST_SCALE,
                                             record, record_bare)
 from steer_feedback.tools.fit_report import (BAND_EDGES, band_table,
                                              baseline_fits, r2_rms, summary)
+from steer_feedback.tools.fit_slow import slow_part, term_ceiling
 
 DEFAULT_FIT = ('output.gain', 'steering.friction_torque', 'steering.damping',
                'steering.mechanical_trail', ASSIST_SCALE)
@@ -73,6 +74,7 @@ class FitResult:
     evaluations: int = 0
     loop_check: dict = None
     timings: dict = field(default_factory=dict)  # s per phase
+    ceiling: list = None  # fit_slow.term_ceiling's, as is and fast
 
 
 def check_names(names):
@@ -243,9 +245,13 @@ def fit_drive(drive, tire, config, names, fit_rate_hz, *, progress=None,
         elif value >= hi - span:
             hit[name] = 'upper'
     timings['solve_s'] = time.perf_counter() - began - timings['loop_runs_s']
+    smoothing = values.get('steering.friction_smoothing_rate',
+                           config.friction_smoothing_rate)
     return FitResult(values, lag, shift, times, measured, fitted, speed,
                      parts['angle'], parts['rate'], hit, solution.nfev,
-                     timings=timings)
+                     timings=timings, ceiling=[term_ceiling(
+                         times, parts, measured, speed, smoothing, fast=fast)
+                         for fast in (False, True)])
 
 
 def fitted_config(config, values):
@@ -370,9 +376,14 @@ def report(result, source, **extra):
     -------
     dict
         r2, rms [N m], lag_s [s], samples, fitted, bands, the overall
-        baselines, bounds_hit, loop_check, source, and extra.
+        baselines, bounds_hit, loop_check, slow (fit_slow.slow_part),
+        source, and extra.
 
     """
+    slow = slow_part(result.times, result.speed, result.measured,
+                     result.fitted, (result.angle, result.rate))
+    slow['term_ceiling'], slow['fast_term_ceiling'] = (
+        result.ceiling or (None, None))
     baselines = baseline_fits(result.measured, result.angle, result.rate)
     overall = summary(result.measured, result.fitted, baselines,
                       result.angle, result.rate)
@@ -387,5 +398,6 @@ def report(result, source, **extra):
             'baseline_r2_angle_rate': overall['baseline_r2_angle_rate'],
             'bounds_hit': dict(result.bounds_hit),
             'loop_check': result.loop_check, 'source': source,
+            'slow': slow,
             'evaluations': result.evaluations,
             'timings': dict(result.timings), **extra}

@@ -25,6 +25,9 @@ reports): about 10-20 s on an idle 2-core machine.  What it checks:
   so that test is an expected failure, strict: if the model ever meets
   it, the test fails and docs/fit.md's findings must be rewritten;
 * the band of 20-30 m/s (the drive's first 4 s) is reported, not judged;
+* why the second fails (fit_slow): the line's angle coefficient is the
+  drive's slow hold, and no values of the model's terms reach it at
+  3-10 m/s even in that band alone;
 * docs/fit.md's generated tables are this fit's.
 """
 
@@ -35,7 +38,8 @@ import pytest
 from steer_feedback.tools.errors import node_settings
 from steer_feedback.tools.fit_data import CsvColumns, read_csv
 from steer_feedback.tools.fit_docs import (BEGIN, CAR, DRIVE, END,
-                                           fit_tables, MARGIN, PAGE, REPO)
+                                           fit_tables, MARGIN, PAGE, REPO,
+                                           slow_tables)
 from steer_feedback.tools.fit_solve import DEFAULT_FIT, fit_drive, report
 
 COLUMNS = CsvColumns('timestamp:ns', 'angle', 'torque', 'speed')
@@ -81,11 +85,42 @@ def test_the_model_beats_the_angle_line_in_every_judged_band(mkz):
 
 @pytest.mark.xfail(strict=True, reason='on the MKZ drive the model is '
                    'more than 0.05 below the angle-and-rate line at 0-3 '
-                   'and 3-10 m/s: docs/fit.md')
+                   'and 3-10 m/s: a torque held for tens of seconds '
+                   'against the angle, which no centring feel gives '
+                   '(docs/fit.md, the tests below)')
 def test_the_model_is_within_005_of_the_angle_rate_line(mkz):
     _, fitted = mkz
     for band in judged(fitted['bands']):
         assert band['r2'] >= band['baseline_r2_angle_rate'] - MARGIN, band
+
+
+def test_the_lines_angle_coefficient_is_the_drives_slow_hold(mkz):
+    # Over the whole drive the angle-and-rate line pushes the wheel away
+    # from the centre; without the slow parts it centres it.
+    _, fitted = mkz
+    slow = fitted['slow']
+    assert slow['line_coefficients'][1] < 0.0
+    assert slow['fast_line_coefficients'][1] > 0.0
+    # damping-like in both: the driver's torque grows with the rate
+    assert slow['line_coefficients'][2] > 0.0
+    assert slow['fast_line_coefficients'][2] > 0.0
+
+
+def test_no_values_of_the_terms_meet_the_must_hold_at_3_to_10(mkz):
+    # Why the expected failure above is the data's, not the fit's: the
+    # model's terms fitted to the 3-10 m/s band alone, with its own
+    # offset, stay more than 0.05 below the angle-and-rate line; without
+    # the slow parts they beat that band's own line.
+    _, fitted = mkz
+    bands = {band['min_speed']: band for band in fitted['bands']}
+    index = [band['min_speed'] for band in fitted['bands']].index(3.0)
+    best = fitted['slow']['term_ceiling'][index]
+    assert best['r2'] < bands[3.0]['baseline_r2_angle_rate'] - MARGIN
+    # ... by leaving the road side's torque out (docs/fit.md: about zero)
+    assert best['gain'] < 0.1
+    quick = fitted['slow']['fast_term_ceiling'][index]
+    part = fitted['slow']['bands'][index]
+    assert quick['r2'] > part['fast_band_line_r2_angle_rate']
 
 
 def test_the_docs_carry_this_fit(mkz):
@@ -93,5 +128,5 @@ def test_the_docs_carry_this_fit(mkz):
     with open(os.path.join(REPO, PAGE)) as stream:
         text = stream.read()
     block = text.split(BEGIN, 1)[1].split(END, 1)[0]
-    for line in fit_tables(fitted):
+    for line in fit_tables(fitted) + slow_tables(fitted):
         assert line in block, line
