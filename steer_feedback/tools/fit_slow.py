@@ -48,6 +48,8 @@ from steer_feedback.tools.fit_report import BAND_EDGES, line_fit, r2_rms
 SLOW_WINDOW_S = 20.0  # s: the slow part's window, at its base (slow_of)
 PASSES = 3  # running means of SLOW_WINDOW_S / PASSES: a bell-shaped window
 TRAIL_MAX = 0.1  # m: the parameter table's bound on the mechanical trail
+# output.gain under which term_ceiling gives no trail (it has no effect)
+GAIN_FLOOR = 1e-6
 
 
 def running_mean(times, values, window=SLOW_WINDOW_S):
@@ -251,9 +253,9 @@ def term_ceiling(times, parts, measured, speed, smoothing, *, fast=False):
     -------
     list of dict
         Per band of fit_report.BAND_EDGES: r2, and the values: gain
-        (output.gain), trail [m] (nan at zero gain), and as felt at the
-        hand wheel friction [N m] and damping [N m s/rad] (times the
-        gain); nan without samples.
+        (output.gain), trail [m] (nan at a gain under GAIN_FLOOR), and as
+        felt at the hand wheel friction [N m] and damping [N m s/rad]
+        (times the gain); nan without samples.
 
     """
     fade, rate = parts['fade'], parts['rate']
@@ -284,5 +286,6 @@ def term_ceiling(times, parts, measured, speed, smoothing, *, fast=False):
                                      design[inside] @ solution.x)[0],
                         'gain': gain, 'friction': friction,
                         'damping': damping,
-                        'trail': u / gain if gain > 0.0 else math.nan})
+                        'trail': u / gain if gain > GAIN_FLOOR
+                        else math.nan})
     return ceiling
