@@ -18,10 +18,9 @@
 /**:
   ros__parameters:
     input:
-      # s, the steering's: a 10 Hz source with margin (2 periods); the
-      # default 0.1 s fades a 10 Hz feed in and out.  The speed and the
-      # motion have their own (speed_timeout, motion_timeout: 0.5 s)
-      timeout: 0.2
+      # input.timeout stays the shipped 0.1 s: the steering's timeout
+      # scales to 2.5 periods of the 10 Hz report (0.25 s, at most
+      # 0.3 s); the speed and the motion have their own 0.5 s
       steer_source: topic          # the steering report (steering/angle)
       speed_source: twist          # VelocityReport's longitudinal speed
       motion_source: twist         # VelocityReport for the slip

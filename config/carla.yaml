@@ -16,9 +16,9 @@
 /**:
   ros__parameters:
     input:
-      # s, the steering's: a 20 Hz source with margin (3 periods); the
+      # input.timeout stays the shipped 0.1 s: the steering's timeout
+      # scales to 2.5 periods of the 20 Hz status (0.125 s); the
       # speed's is input.speed_timeout (0.5 s)
-      timeout: 0.15
       steer_source: topic          # the status's control.steer
       speed_source: topic          # the status's velocity
       # rad: the road-wheel angle at steer 1 until vehicle_info comes

@@ -28,10 +28,10 @@
       steer_source: joint_state    # the hinges only, never a stray topic
       speed_source: odometry       # the controller's forward speed
       motion_source: odometry
-      # the ros2_control demos publish at 10 Hz: the steering inputs'
-      # timeout must pass 0.1 s (the slow input is interpolated between
-      # samples, one period late); speed and motion have 0.5 s already
-      timeout: 0.15
+      # the ros2_control demos publish at 10 Hz: the shipped
+      # input.timeout (0.1 s) scales to 2.5 periods of it (0.25 s, at
+      # most 0.3 s; the slow input is interpolated between samples, one
+      # period late); speed and motion have 0.5 s already
     vehicle:
       front_axle_distance: 1.0235  # m, centre of mass to front axle
       rear_axle_distance: 1.4365   # m, centre of mass to rear axle

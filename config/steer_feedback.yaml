@@ -26,7 +26,9 @@
       max_substeps: 100            # per tick
     input:
       timeout: 0.1                 # s of silence before a steering input
-                                   # (angle, rate, joint) is stale
+                                   # (angle, rate, joint) is stale; for a
+                                   # slow source 2.5 of its periods, up
+                                   # to 3 x this (10 Hz: 0.25 s)
       speed_timeout: 0.5           # s, the speed's: 10 Hz with margin
       motion_timeout: 0.5          # s, odometry's and twist's
       rate_source: auto            # auto | topic | angle

@@ -22,10 +22,14 @@ sum): ``InputState.accept`` checks the value, holds it and keeps freshness;
 interval means and which inputs are stale.
 
 Freshness: an input is fresh while its last trusted message is at most
-input.timeout old.  After a silence longer than the timeout (and before the
-first messages) a message is trusted only once messages have kept arriving
-over ``revive_span(timeout)`` of arrival time, so a backlog delivered in
-one burst after the process was frozen (arrival span ~0 s) cannot make a
+its timeout old.  The timeout follows the source's observed sample period
+(``scaled_timeout``): PERIODS periods, at least the configured timeout
+(input.timeout for the steering) and at most CAP times it, so a 10 Hz
+steering source is judged over 0.25 s while a 1 kHz one keeps 0.1 s.
+After a silence longer than the timeout (and before the first messages)
+a message is trusted only once messages have kept arriving over
+``revive_span(timeout)`` of arrival time, so a backlog delivered in one
+burst after the process was frozen (arrival span ~0 s) cannot make a
 dead publisher look alive.  Its values are taken all the same.
 """
 
@@ -48,6 +52,37 @@ _STALE = {  # (rate input, rate fresh, speed fresh) -> stale names
     for speed_ok in (False, True)}
 
 
+PERIODS = 2.5  # a source's timeout in its observed sample periods: one
+#                lost message of a 10 Hz source (a 0.2 s gap) passes
+CAP = 3.0  # the longest timeout, in configured timeouts (0.3 s shipped)
+
+
+def scaled_timeout(timeout, period):
+    """
+    Return an input's timeout [s] for its observed sample period.
+
+    Parameters
+    ----------
+    timeout : float
+        The configured timeout [s] (input.timeout for the steering).
+    period : float or None
+        The observed sample period [s] (Reconstruction.period), None
+        before two samples.
+
+    Returns
+    -------
+    float
+        PERIODS x period, within [timeout, CAP x timeout]: the
+        configured timeout for a fast source; 0.25 s for a 10 Hz source
+        with the shipped 0.1 s; never more than 0.3 s, however slow.
+
+    """
+    if period is None:
+        return timeout
+    scaled = PERIODS * period
+    return timeout if scaled < timeout else min(scaled, CAP * timeout)
+
+
 def revive_span(input_timeout):
     """
     Return the arrival span [s] that revives an input after a silence.
@@ -68,9 +103,12 @@ class InputState:
     limit : float
         Largest |value| accepted [SI unit of the input].
     timeout : float
-        input.timeout [s].
+        The timeout [s] in force: scaled_timeout(base_timeout, the
+        observed period).
+    base_timeout : float
+        The configured timeout [s] (input.timeout for the steering).
     span : float
-        revive_span(timeout) [s].
+        revive_span(base_timeout) [s].
     value : float
         The latest accepted value [SI unit of the input].
     time : float or None
@@ -95,6 +133,7 @@ class InputState:
 
     limit: float = math.inf
     timeout: float = 0.1
+    base_timeout: float = 0.1
     span: float = 0.05
     value: float = 0.0
     time: Optional[float] = None
@@ -108,7 +147,8 @@ class InputState:
 
     def configure(self, limit, timeout):
         """Set the accepted |value| and the input's timeout [s] (span)."""
-        self.limit, self.timeout = limit, timeout
+        self.limit, self.base_timeout = limit, timeout
+        self.timeout = scaled_timeout(timeout, self.recon.period)
         self.span = revive_span(timeout)
 
     def accept(self, value, now, more=()):
@@ -131,7 +171,12 @@ class InputState:
         else:
             self.value = value = float(value)
             last = self.time
-            if last is None or now - last > self.timeout:
+            # Before a period is known (a first interval), a silence is
+            # judged at the longest timeout, so that a 10 Hz source can
+            # show its period; the revive span still applies.
+            silence = self.timeout if self.recon.period is not None \
+                else CAP * self.base_timeout
+            if last is None or now - last > silence:
                 self.run_start = start = now  # after a silence: not trusted
             else:
                 start = self.run_start
@@ -141,7 +186,9 @@ class InputState:
                 self.fresh_time = now
                 self.run_start = None
             self.time = now
-            self.recon.add((value,) + more, now, self.timeout)
+            recon = self.recon
+            recon.add((value,) + more, now, silence)
+            self.timeout = scaled_timeout(self.base_timeout, recon.period)
             self.interval_sum += value
             self.interval_count += 1
             self.accepted += 1
@@ -170,6 +217,7 @@ class InputState:
         if self.time is not None and self.time > now:
             self.time = self.fresh_time = self.run_start = None
             self.recon.reset()
+            self.timeout = self.base_timeout
         self.interval_sum, self.interval_count = 0.0, 0
 
 
@@ -289,7 +337,7 @@ class InputSample(NamedTuple):
         The rate topic's interval mean or the derived rate [rad/s].
     rate_until : float or None
         The time [s] after which the steering is taken as still (the
-        source's last message + input.timeout); None while the source or
+        source's last message + its timeout); None while the source or
         the speed has had no message (the model does not run).
     speed : float
         The speed's interval mean [m/s].
@@ -319,8 +367,9 @@ def sample_inputs(rate, angle, speed, *, derived_rate, config, now):
     derived_rate : float
         AngleRate.rate [rad/s], the rate derived from the angle.
     config : FeedbackConfig
-        Its rate_source and input_timeout [s] (the steering's) are
-        read; the speed's timeout is its own (input.speed_timeout).
+        Its rate_source is read; each input's timeout [s] is its own
+        (InputState.timeout: input.timeout or input.speed_timeout,
+        scaled to the source's observed period).
     now : float
         The tick's time [s].
 
@@ -331,14 +380,13 @@ def sample_inputs(rate, angle, speed, *, derived_rate, config, now):
         and the stale inputs.
 
     """
-    timeout = config.input_timeout
     source = config.rate_source
     if source == 'auto':
         # The topic while it is fresh, else a fresh angle, else whichever
         # was heard last (stale: the output fades).
-        if rate.is_fresh(now, timeout):
+        if rate.is_fresh(now, rate.timeout):
             source = 'topic'
-        elif angle.is_fresh(now, timeout) or (
+        elif angle.is_fresh(now, angle.timeout) or (
                 angle.time is not None and (
                     rate.time is None or angle.time > rate.time)):
             source = 'angle'
@@ -359,6 +407,7 @@ def sample_inputs(rate, angle, speed, *, derived_rate, config, now):
                    else speed.interval_sum / speed.interval_count
                    if speed.interval_count else speed.value)
     rate_until = None
+    timeout = state.timeout  # input.timeout, scaled to a slow source
     if state.time is not None and speed.time is not None:
         rate_until = state.time + timeout
     fresh = state.fresh_time

@@ -408,19 +408,17 @@ class FeedbackLoop(LoopInputs):
     def _hand_wheel_motion(self, now):
         """(angle, rate) of the device's hand wheel while fresh, else None."""
         hand = self._hand_angle
-        timeout = self.config.input_timeout
-        if not hand.is_fresh(now, timeout):
+        if not hand.is_fresh(now, hand.timeout):
             return None
         rate = self._hand_rate
-        if rate.is_fresh(now, timeout):
+        if rate.is_fresh(now, rate.timeout):
             return hand.value, rate.interval_value()
         return hand.value, self._hand_angle_rate.rate
 
     def _held_steer(self, tick):
         """Return the mean road-wheel angle over the tick [rad]."""
         angle, now = self._angle, tick.now
-        if angle.time is not None and \
-                now - angle.time <= self.config.input_timeout:
+        if angle.time is not None and now - angle.time <= angle.timeout:
             steer = angle.current(now)  # reconstructed if slow
         else:
             # no recent angle: the last one moved by the steer rate

@@ -147,7 +147,8 @@ PARAMETERS = {
         'longer interval lengthens them (the step is exact for held inputs)'),
     'input.timeout': _spec(
         'config', 'input_timeout', 'silence after which an input is stale '
-        'and the output fades (the steering inputs and the hand wheel)'),
+        'and the output fades (the steering inputs and the hand wheel); a '
+        "slow source's is 2.5 of its periods, up to 3 x this"),
     'input.speed_timeout': _spec(
         'config', 'speed_timeout', 'silence after which the speed is stale '
         'and the output fades; 0.5 s takes a 10 Hz source with margin'),

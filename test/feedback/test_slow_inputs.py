@@ -8,9 +8,11 @@ A 2 deg, 0.5 Hz road-wheel sine at 60 km/h, fed as a 10 Hz joint state
 (with velocities, as ros2_control's broadcaster, and positions only) and
 a 10 Hz speed, against the same drive at 1 kHz: the torque must not
 fade, its largest tick-to-tick change must be at most twice the 1 kHz
-drive's, and its peak within 25 % of it.  The steering's timeout is
-input.timeout, set for a 10 Hz source (0.15 s); the speed's is its own
-input.speed_timeout, whose default takes 10 Hz.
+drive's, and its peak within 25 % of it, all with the shipped
+parameters: the steering's timeout, input.timeout (0.1 s), scales to
+2.5 observed periods of a slow source (0.25 s at 10 Hz, at most 3 x
+input.timeout); the speed's is its own input.speed_timeout, whose
+default takes 10 Hz.
 """
 
 import math
@@ -23,12 +25,11 @@ from steer_feedback.parameters import settings_from
 
 SPEED = 60 / 3.6  # m/s
 SECONDS = 8.0
-STEERING_TIMEOUT = {'input.timeout': 0.15}  # s: 10 Hz with margin
 
 
-def drive(hz, velocities, overrides=STEERING_TIMEOUT):
+def drive(hz, velocities, overrides=None):
     """Return the TickResults of the drive with inputs at ``hz``."""
-    loop = FeedbackLoop(*settings_from(overrides)[:2])
+    loop = FeedbackLoop(*settings_from(overrides or {})[:2])
     every = round(1000 / hz)
     results = []
     for ms in range(int(SECONDS * 1000) + 1):
@@ -102,3 +103,37 @@ def test_a_fast_input_is_used_as_it_comes():
         recon.add((float(ms),), ms / 1000, 0.1)
     assert not recon.slow and recon.at(0.0095) == (9.0,)
     assert recon.slope(0.0095) == 0.0
+
+
+@pytest.mark.parametrize('hz, timeout', [(1000, 0.1), (20, 0.125),
+                                         (10, 0.25), (5, 0.3)])
+def test_the_steering_timeout_follows_the_source_s_period(hz, timeout):
+    # Shipped parameters: input.timeout 0.1 s, scaled to 2.5 observed
+    # periods up to 3 x 0.1 s.  The steering source stops at 2 s (the
+    # speed goes on): stale exactly its timeout after its last message.
+    loop = FeedbackLoop(*settings_from({})[:2])
+    every, first_stale = round(1000 / hz), None
+    for ms in range(0, 3001):
+        t = ms / 1000
+        if ms % every == 0 and ms <= 2000:
+            loop.on_steering_joint(0.01 * math.sin(t), None, t)
+        loop.on_speed(SPEED, t)
+        stale = loop.tick(t).stale
+        if 1000 <= ms <= 2000:
+            assert stale == (), ms  # never faded while it comes
+        if ms > 2000 and stale and first_stale is None:
+            first_stale = t
+    assert loop.inputs['angle'].timeout == pytest.approx(timeout)
+    # the first tick past the timeout (1 ms ticks; float times)
+    assert timeout - 1e-9 < first_stale - 2.0 < timeout + 0.001 + 1e-9
+
+
+def test_a_source_slower_than_the_longest_timeout_is_never_fresh():
+    # 2 Hz: each 0.5 s gap is a silence (over 3 x input.timeout): stale.
+    loop = FeedbackLoop(*settings_from({})[:2])
+    for ms in range(0, 3001):
+        t = ms / 1000
+        if ms % 500 == 0:
+            loop.on_steering_joint(0.01, None, t)
+        loop.on_speed(SPEED, t)
+        assert 'angle' in loop.tick(t).stale, ms

@@ -31,8 +31,8 @@ PRESETS = {'autoware': os.path.join(REPO, 'config', 'autoware.yaml'),
 
 
 @pytest.mark.parametrize('stack, timeout, sources', [
-    ('autoware', 0.2, ('topic', 'twist', 'twist')),
-    ('carla', 0.15, ('topic', 'topic', 'auto'))])
+    ('autoware', 0.1, ('topic', 'twist', 'twist')),
+    ('carla', 0.1, ('topic', 'topic', 'auto'))])
 def test_preset_values_reach_the_loop(stack, timeout, sources):
     values = load_params_file(PARAMS)
     values.update(load_params_file(PRESETS[stack]))
