@@ -59,12 +59,23 @@ class LoopInputs:
             None if taken or ignored, else why it was refused.
 
         """
-        reason = refusal(value, self._angle.limit)
+        return self._from_topic(self._angle, STEER, value, now,
+                                self._take_angle)
+
+    def _from_topic(self, state, quantity, value, now, take=None):
+        """
+        Check a topic's value, then feed it if the topic feeds quantity.
+
+        Refused: counted in state.rejected, the reason returned.  Else
+        None when another source is in use (counted as ignored), or
+        what ``take`` (default state.accept) returns of (value, now).
+        """
+        reason = refusal(value, state.limit)
         if reason is not None:
-            return _refused(self._angle, reason)
-        if not self._arbiter.admit(STEER, 'topic', now):
+            return _refused(state, reason)
+        if not self._arbiter.admit(quantity, 'topic', now):
             return None  # another source is in use: counted as ignored
-        return self._take_angle(value, now)
+        return (take or state.accept)(value, now)
 
     def _take_angle(self, value, now):
         reason = self._angle.accept(value, now)
@@ -89,15 +100,10 @@ class LoopInputs:
         Returns
         -------
         str or None
-            None if taken or ignored, else why it was refused.
+            As on_angle.
 
         """
-        reason = refusal(value, self._rate.limit)
-        if reason is not None:
-            return _refused(self._rate, reason)
-        if not self._arbiter.admit(STEER, 'topic', now):
-            return None
-        return self._rate.accept(value, now)
+        return self._from_topic(self._rate, STEER, value, now)
 
     def on_steering_joint(self, position, velocity, now):
         """
@@ -162,15 +168,10 @@ class LoopInputs:
         Returns
         -------
         str or None
-            None if taken or ignored, else why it was refused.
+            As on_angle.
 
         """
-        reason = refusal(value, self._speed.limit)
-        if reason is not None:
-            return _refused(self._speed, reason)
-        if not self._arbiter.admit(SPEED, 'topic', now):
-            return None
-        return self._speed.accept(value, now)
+        return self._from_topic(self._speed, SPEED, value, now)
 
     def on_hand_wheel(self, position, velocity, now):
         """
