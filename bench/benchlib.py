@@ -28,8 +28,10 @@ import json
 import os
 import pkgutil
 import platform
+import signal
 import subprocess
 import sys
+import time
 
 BENCH_DIR = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(BENCH_DIR)
@@ -225,3 +227,80 @@ def write_params_file(path, name):
 def child_command(script, *args):
     """Command line running a bench script with this interpreter."""
     return [sys.executable, os.path.join(BENCH_DIR, script), *map(str, args)]
+
+
+# -- the node under test and the processes beside it --------------------------
+def start_node(*ros_args):
+    """
+    Run the node as shipped (config/steer_feedback.yaml) in its own process.
+
+    ros_args: more ROS arguments after the params file ('-p', 'name:=value').
+    Its output is discarded; stop it with stop_processes.
+    """
+    return subprocess.Popen(
+        [sys.executable, '-m', 'steer_feedback.node', '--ros-args', '--params-file',
+         os.path.join(REPO, 'config', 'steer_feedback.yaml'), *map(str, ros_args)],
+        cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        env=dict(os.environ, PYTHONPATH=REPO))
+
+
+def parameter_arguments(overrides):
+    """Return the ROS arguments ('-p', 'name:=value', ...) of {name: value}."""
+    return [arg for name, value in overrides.items() for arg in ('-p', f'{name}:={value}')]
+
+
+def wait_for_torque(node, monitor, what, timeout=30.0):
+    """Wait until monitor (flood.TorqueMonitor) has a torque message of node."""
+    deadline = time.monotonic() + timeout
+    while not monitor.times:
+        if time.monotonic() > deadline or node.poll() is not None:
+            raise RuntimeError(f'{what}: the node did not start')
+        time.sleep(0.05)
+
+
+def stop_processes(node, *helpers):
+    """Kill the helper processes that run; stop the node as Ctrl-C does."""
+    for helper in helpers:
+        if helper is not None and helper.poll() is None:
+            helper.kill()
+            helper.wait()
+    if node.poll() is None:
+        node.send_signal(signal.SIGINT)
+    try:
+        node.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        node.kill()
+        node.wait()
+
+
+def run_role(parser, argv, helpers):
+    """
+    Parse a bench script's command line and set up DDS; run a helper role.
+
+    helpers: {role: function(args)} of the processes the bench starts as
+    itself ('publisher', 'caller', ...).  Return the arguments when the
+    role is the bench's own, None when a helper ran.
+    """
+    args = parser.parse_args(argv)
+    setup()  # loopback DDS and the bench's domain, before rclpy
+    helper = helpers.get(args.role)
+    if helper is None:
+        return args
+    helper(args)
+    return None
+
+
+def spread_windows(runs, labels, figures):
+    """
+    Return, per window label, each figure's spread over the runs.
+
+    runs: [{label: {figure: value}}], one dict a repeat; labels: the
+    windows in order.  Each entry: {'window', 'repeats', figure: spread}.
+    """
+    windows = []
+    for label in labels:
+        entry = {'window': label, 'repeats': len(runs)}
+        for name in figures:
+            entry[name] = spread([run[label][name] for run in runs])
+        windows.append(entry)
+    return windows

@@ -34,7 +34,6 @@ Run alone: `python bench/flood.py [--executor events single] [--duration 10]`.
 import argparse
 import json
 import os
-import signal
 import subprocess
 import sys
 import threading
@@ -161,36 +160,13 @@ def _window_figures(times, start, end):
             'longest_gap_s': gap}
 
 
-def stop(node, feeder):
-    """Kill the feeder process if it runs; stop the node as Ctrl-C does."""
-    if feeder is not None and feeder.poll() is None:
-        feeder.kill()
-        feeder.wait()
-    if node.poll() is None:
-        node.send_signal(signal.SIGINT)
-    try:
-        node.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        node.kill()
-        node.wait()
-
-
 def run_once(executor, rates, warmup=3.0, duration=10.0, log=print):
     """One flood against a fresh node; the figures over the flood window."""
     monitor = TorqueMonitor()
-    node = subprocess.Popen(
-        [sys.executable, '-m', 'steer_feedback.node', '--ros-args', '--params-file',
-         os.path.join(benchlib.REPO, 'config', 'steer_feedback.yaml'),
-         '-p', f'loop.executor:={executor}'],
-        cwd=benchlib.REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-        env=dict(os.environ, PYTHONPATH=benchlib.REPO))
+    node = benchlib.start_node(*benchlib.parameter_arguments({'loop.executor': executor}))
     flooder = None
     try:
-        deadline = time.monotonic() + 30.0
-        while not monitor.times:
-            if time.monotonic() > deadline or node.poll() is not None:
-                raise RuntimeError('flood: the node did not start')
-            time.sleep(0.05)
+        benchlib.wait_for_torque(node, monitor, 'flood')
         flooder = subprocess.Popen(
             benchlib.child_command('flood.py', 'flooder', '--rates', json.dumps(rates),
                                    '--warmup', warmup, '--duration', duration),
@@ -210,7 +186,7 @@ def run_once(executor, rates, warmup=3.0, duration=10.0, log=print):
             samples.append((time.monotonic(), _rss_kb(node.pid), _cpu_seconds(node.pid)))
             time.sleep(0.1)
     finally:
-        stop(node, flooder)
+        benchlib.stop_processes(node, flooder)
         times = list(monitor.times)
         monitor.close()
     during = [s for s in samples if flood_start <= s[0] <= flood_end]
@@ -284,10 +260,8 @@ def main(argv=None):
     parser.add_argument('--duration', type=float, default=10.0)
     parser.add_argument('--executor', nargs='*', default=list(EXECUTORS))
     parser.add_argument('--repeats', type=int, default=1)
-    args = parser.parse_args(argv)
-    benchlib.setup()  # loopback DDS and the bench's domain, before rclpy
-    if args.role == 'flooder':
-        run_flooder(args)
+    args = benchlib.run_role(parser, argv, {'flooder': run_flooder})
+    if args is None:
         return 0
     run(args.executor, repeats=args.repeats, duration=args.duration)
     return 0

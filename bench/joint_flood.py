@@ -22,26 +22,27 @@ the joint count from the serialised bytes and refuses a message over
 input.max_joints (256 by default) unread.  Three processes: the node as
 shipped (config/steer_feedback.yaml, with the -p overrides asked), a
 publisher of one pre-serialised 10000-joint JointState at --rate Hz
-(reliable), and this process, which counts the torque messages over the
-window, as bench/flood.py does.  First, in this process, the CPU time a
+(reliable), and this process, which counts the torque messages, as
+bench/flood.py does, over two windows of one run side by side: with no
+JointState, then with the flood; the figure is their ratio.  First, in this process, the CPU time a
 tick spends on 10 such messages waiting (the most it takes of an input;
 after a refusal unread it takes no more of that input), which the
 machine's load does not change.
 
 Run alone: `python bench/joint_flood.py [--joints 10000] [--rate 500]
-[--duration 10]`; it runs the shipped limit and then input.max_joints
-raised above the message (every message read: the old behaviour).
+[--duration 10] [--repeats 1]`, or as `bench/run.py joints`; it runs the
+shipped limit and then input.max_joints raised above the message (every
+message read: the old behaviour).
 """
 
 import argparse
 import json
-import os
 import subprocess
 import sys
 import time
 
 import benchlib
-from flood import _cpu_seconds, _Monitor, _window_figures, RATE_HZ, stop
+from flood import _cpu_seconds, _window_figures, RATE_HZ, TorqueMonitor
 
 
 def run_publisher(args):
@@ -129,46 +130,111 @@ def tick_cost(joints, max_joints, repeats=15, log=print):
     return cost
 
 
-def run_once(overrides, joints, rate, duration, *, warmup=2.0, log=print):
-    """One node, one publisher; the torque rate over the window."""
-    monitor = _Monitor()
-    ros_args = [arg for name, value in overrides.items()
-                for arg in ('-p', f'{name}:={value}')]
-    node = subprocess.Popen(
-        [sys.executable, '-m', 'steer_feedback.node', '--ros-args', '--params-file',
-         os.path.join(benchlib.REPO, 'config', 'steer_feedback.yaml'), *ros_args],
-        cwd=benchlib.REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    publisher = None
+def _flood_window(node, monitor, joints, rate, duration, warmup):
+    """Publish the large JointState against node; its window and figures."""
+    cpu_start = (time.monotonic(), _cpu_seconds(node.pid))
+    publisher = subprocess.Popen(
+        benchlib.child_command('joint_flood.py', 'publisher', '--joints', joints,
+                               '--rate', rate, '--warmup', warmup, '--duration', duration),
+        stdout=subprocess.PIPE, text=True)
     try:
-        deadline = time.monotonic() + 30.0
-        while not monitor.times:
-            if time.monotonic() > deadline or node.poll() is not None:
-                raise RuntimeError('joint_flood: the node did not start')
-            time.sleep(0.05)
-        cpu_start = (time.monotonic(), _cpu_seconds(node.pid))
-        publisher = subprocess.Popen(
-            benchlib.child_command('joint_flood.py', 'publisher', '--joints', joints,
-                                   '--rate', rate, '--warmup', warmup,
-                                   '--duration', duration),
-            stdout=subprocess.PIPE, text=True)
         output, _ = publisher.communicate(timeout=warmup + duration + 90)
-        report = json.loads(output.strip().splitlines()[-1])
-        cpu_share = (_cpu_seconds(node.pid) - cpu_start[1]) / (
-            time.monotonic() - cpu_start[0])
     finally:
-        stop(node, publisher)
+        if publisher.poll() is None:
+            publisher.kill()
+            publisher.wait()
+    report = json.loads(output.strip().splitlines()[-1])
+    cpu_share = (_cpu_seconds(node.pid) - cpu_start[1]) / (time.monotonic() - cpu_start[0])
+    return report, cpu_share
+
+
+def run_once(overrides, joints, rate, duration, *, warmup=2.0, log=print):
+    """
+    One node, two windows side by side: no JointState, then the flood.
+
+    Returns {'quiet': figures, 'flood': figures}: the torque rate
+    (flood._window_figures) over each window of ``duration`` [s], the
+    node's CPU share, and in the flood the published rate and the torque
+    rate over the quiet window's (of_quiet).
+    """
+    monitor = TorqueMonitor()
+    node = benchlib.start_node(*benchlib.parameter_arguments(overrides))
+    try:
+        benchlib.wait_for_torque(node, monitor, 'joint_flood')
+        time.sleep(warmup)  # the node warms up, as before the flood
+        quiet_start, cpu_start = time.monotonic(), _cpu_seconds(node.pid)
+        time.sleep(duration)
+        quiet_end = time.monotonic()
+        quiet_cpu = (_cpu_seconds(node.pid) - cpu_start) / (quiet_end - quiet_start)
+        report, cpu_share = _flood_window(node, monitor, joints, rate, duration, warmup)
+    finally:
+        benchlib.stop_processes(node)
         times = list(monitor.times)
         monitor.close()
-    figures = _window_figures(times, report['start'], report['end'])
-    figures['cpu_share'] = cpu_share
-    figures['published_hz'] = report['sent'] / (report['end'] - report['start']
-                                                + warmup)
-    log(f'  {overrides or "shipped"}: {joints} joints ({report["bytes"]} B) at '
-        f'{figures["published_hz"]:.0f} Hz -> torque {figures["torque_hz"]:.0f} Hz '
-        f'({figures["rate_ratio"]:.0%} of {RATE_HZ:g}), worst 1 s '
-        f'{figures["worst_1s_hz"]} Hz, longest gap {figures["longest_gap_s"] * 1e3:.0f} ms, '
-        f'node CPU {cpu_share:.0%} of a core')
-    return figures
+    quiet = _window_figures(times, quiet_start, quiet_end)
+    flood = _window_figures(times, report['start'], report['end'])
+    quiet.update(cpu_share=quiet_cpu, published_hz=0.0, of_quiet=1.0)
+    flood.update(cpu_share=cpu_share, of_quiet=flood['torque_hz'] / quiet['torque_hz'],
+                 published_hz=report['sent'] / (report['end'] - report['start'] + warmup))
+    log(f'  {overrides or "shipped"}: no JointState -> torque {quiet["torque_hz"]:.0f} Hz; '
+        f'{joints} joints ({report["bytes"]} B) at {flood["published_hz"]:.0f} Hz -> torque '
+        f'{flood["torque_hz"]:.0f} Hz ({flood["of_quiet"]:.0%} of the quiet window), worst 1 s '
+        f'{flood["worst_1s_hz"]} Hz, longest gap {flood["longest_gap_s"] * 1e3:.0f} ms, '
+        f'node CPU {quiet_cpu:.0%} -> {cpu_share:.0%} of a core')
+    return {'quiet': quiet, 'flood': flood}
+
+
+FIGURES = ('published_hz', 'torque_hz', 'of_quiet', 'rate_ratio', 'worst_1s_hz',
+           'longest_gap_s', 'cpu_share')
+WINDOWS = ('quiet', 'flood')
+
+
+def configurations(joints):
+    """(label, parameter overrides): as shipped, and every message read."""
+    return (('shipped (input.max_joints 256)', {}),
+            (f'every message read (input.max_joints {joints})',
+             {'input.max_joints': joints}))
+
+
+def run(repeats=1, duration=10.0, joints=10000, rate=500.0, warmup=2.0, log=print):
+    """
+    Both configurations, repeats side by side; the tick's CPU cost once.
+
+    Returns {'configurations': [{'configuration', 'windows'}], 'tick_cpu_ms'
+    {configuration: ms}, 'joints', 'rate_hz', 'window_s', 'target_hz'}.
+    """
+    found = {label: [] for label, _ in configurations(joints)}
+    for _ in range(repeats):
+        for label, overrides in configurations(joints):
+            found[label].append(run_once(overrides, joints, rate, duration, warmup=warmup,
+                                         log=log))
+    costs = {label: tick_cost(joints, overrides.get('input.max_joints', 256), log=log) * 1e3
+             for label, overrides in configurations(joints)}
+    results = {'configurations': [
+        {'configuration': label, 'windows': benchlib.spread_windows(runs, WINDOWS, FIGURES)}
+        for label, runs in found.items()],
+        'tick_cpu_ms': costs, 'joints': joints, 'rate_hz': rate, 'window_s': duration,
+        'target_hz': RATE_HZ}
+    log(markdown(results))
+    return results
+
+
+def markdown(results):
+    """Return the table: median (min-max) over the repeats."""
+    from report import mmm, pct, table
+    header = ['configuration', 'window', 'JointStates [msg/s]', 'torque [Hz]',
+              'of the quiet window [%]', 'worst 1 s [Hz]', 'longest gap [ms]',
+              'node CPU [% of a core]']
+    rows = [[c['configuration'], w['window'], mmm(w['published_hz']), mmm(w['torque_hz']),
+             pct(w['of_quiet']), mmm(w['worst_1s_hz']), mmm(w['longest_gap_s'], 1e3),
+             pct(w['cpu_share'])]
+            for c in results['configurations'] for w in c['windows']]
+    costs = '; '.join(f'{label}: {ms:.2f} ms' for label, ms in results['tick_cpu_ms'].items())
+    return (f'### Large JointStates\n\nThe node as shipped, a {results["window_s"]:g} s window '
+            f'with no JointState, then one of {results["joints"]}-joint JointStates at '
+            f'{results["rate_hz"]:g} Hz from another process (issue 20 item 8: the rate held). '
+            f'CPU of a tick with 10 such messages waiting: {costs}.\n\n'
+            + table(header, rows))
 
 
 def main(argv=None):
@@ -179,16 +245,11 @@ def main(argv=None):
     parser.add_argument('--rate', type=float, default=500.0)
     parser.add_argument('--warmup', type=float, default=2.0)
     parser.add_argument('--duration', type=float, default=10.0)
-    args = parser.parse_args(argv)
-    benchlib.setup()  # loopback DDS and the bench's domain, before rclpy
-    if args.role == 'publisher':
-        run_publisher(args)
+    parser.add_argument('--repeats', type=int, default=1)
+    args = benchlib.run_role(parser, argv, {'publisher': run_publisher})
+    if args is None:
         return 0
-    for joints in (1000, args.joints):
-        for max_joints in (256, joints):
-            tick_cost(joints, max_joints)
-    for overrides in ({}, {'input.max_joints': args.joints}):
-        run_once(overrides, args.joints, args.rate, args.duration, warmup=args.warmup)
+    run(args.repeats, args.duration, args.joints, args.rate, args.warmup)
     return 0
 
 

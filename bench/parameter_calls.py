@@ -36,8 +36,6 @@ Run alone: `python bench/parameter_calls.py [--duration 8] [--repeats 1]`.
 
 import argparse
 import json
-import os
-import signal
 import subprocess
 import sys
 import time
@@ -94,14 +92,6 @@ def _figures(times, start, end):
             'longest_interval_s': gaps[-1] if gaps else None}
 
 
-def _start_node():
-    return subprocess.Popen(
-        [sys.executable, '-m', 'steer_feedback.node', '--ros-args', '--params-file',
-         os.path.join(benchlib.REPO, 'config', 'steer_feedback.yaml')],
-        cwd=benchlib.REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-        env=dict(os.environ, PYTHONPATH=benchlib.REPO))
-
-
 def _feeder(duration):
     """Steady inputs at 1 kHz each, from flood.py's flooder, for duration."""
     rates = json.dumps({'angle': RATE_HZ, 'rate': RATE_HZ, 'speed': RATE_HZ})
@@ -114,14 +104,10 @@ def _feeder(duration):
 def run_once(duration=8.0, log=print):
     """Run the three windows against one fresh node; figures per window."""
     monitor = TorqueMonitor()
-    node, feeder = _start_node(), None
+    node, feeder = benchlib.start_node(), None
     windows = {}
     try:
-        deadline = time.monotonic() + 30.0
-        while not monitor.times:
-            if time.monotonic() > deadline or node.poll() is not None:
-                raise RuntimeError('parameter_calls: the node did not start')
-            time.sleep(0.05)
+        benchlib.wait_for_torque(node, monitor, 'parameter_calls')
         feeder = _feeder(3 * duration + 40.0)
         time.sleep(3.0)  # the feeder connects; the node warms up
         for label, rate in WINDOWS:
@@ -136,16 +122,7 @@ def run_once(duration=8.0, log=print):
                 stdout=subprocess.PIPE, text=True, timeout=duration + 90.0, check=True)
             windows[label] = json.loads(caller.stdout.strip().splitlines()[-1])
     finally:
-        if feeder is not None and feeder.poll() is None:
-            feeder.kill()
-            feeder.wait()
-        if node.poll() is None:
-            node.send_signal(signal.SIGINT)
-        try:
-            node.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            node.kill()
-            node.wait()
+        benchlib.stop_processes(node, feeder)
         times = list(monitor.times)
         monitor.close()
     found = {}
@@ -170,13 +147,9 @@ FIGURES = ('calls_per_s', 'torque_hz', 'of_quiet', 'p99_interval_s', 'longest_in
 def run(repeats=1, duration=8.0, log=print):
     """run_once, repeats times; median (min-max) per window and figure."""
     runs = [run_once(duration, log=log) for _ in range(repeats)]
-    windows = []
-    for label, _ in WINDOWS:
-        entry = {'window': label, 'repeats': len(runs)}
-        for name in FIGURES:
-            entry[name] = benchlib.spread([r[label][name] for r in runs])
-        entry['refused'] = sum(r[label]['refused'] for r in runs)
-        windows.append(entry)
+    windows = benchlib.spread_windows(runs, [label for label, _ in WINDOWS], FIGURES)
+    for entry in windows:
+        entry['refused'] = sum(r[entry['window']]['refused'] for r in runs)
     results = {'windows': windows, 'window_s': duration, 'target_hz': RATE_HZ}
     log(markdown(results))
     return results
@@ -205,10 +178,8 @@ def main(argv=None):
                         help='caller: calls per second (0: as answered)')
     parser.add_argument('--duration', type=float, default=8.0)
     parser.add_argument('--repeats', type=int, default=1)
-    args = parser.parse_args(argv)
-    benchlib.setup()  # loopback DDS and the bench's domain, before rclpy
-    if args.role == 'caller':
-        run_caller(args)
+    args = benchlib.run_role(parser, argv, {'caller': run_caller})
+    if args is None:
         return 0
     run(repeats=args.repeats, duration=args.duration)
     return 0

@@ -36,6 +36,8 @@ REPLAY_KEEP_X = 100.0  # at least 100x: the at-speed model on (issue 10), and on
 ERROR_SHARE = 0.005  # error under 0.5 % of M_f,lim
 FLOOD_RATE_SHARE = 0.9  # in a flood, at least 90 % of loop.rate_hz (issue 9)
 FLOOD_RSS_MB = 5.0  # and under 5 MB of memory growth
+JOINT_FLOOD_SHARE = 0.9  # 10000-joint JointStates at 500 Hz: 90 % of the rate
+# without them, in the same run (issue 20 item 8)
 
 
 def _fmt(value, digits=3):
@@ -278,6 +280,14 @@ def verdicts(results):
         out.append((f'flood: RSS growth < 5 MB ({where})', mmm(growth) + ' MB',
                     growth['max'] < FLOOD_RSS_MB))
     out += fleet_verdicts(results.get('fleet'))
+    joints = results.get('joints')
+    if joints:
+        shipped = joints['configurations'][0]
+        share = shipped['windows'][-1]['of_quiet']
+        out.append((f'large JointStates: torque with {joints["joints"]}-joint messages at '
+                    f'{joints["rate_hz"]:g} Hz >= 90 % of the rate without (issue 20, '
+                    f'{shipped["configuration"]})', pct(share) + ' %',
+                    share['min'] >= JOINT_FLOOD_SHARE))
     accuracy = results.get('accuracy')
     if accuracy:
         for key, text in (('exact_1ms', 'exact flow, 1 ms'), ('exact_10ms', 'exact flow, 10 ms'),

@@ -52,6 +52,8 @@ SECTIONS = {
         'repeats': repeats, 'duration': 5.0 if quick else 10.0}),
     'parameters': ('parameter_calls', lambda repeats, quick: {
         'repeats': repeats, 'duration': 4.0 if quick else 8.0}),
+    'joints': ('joint_flood', lambda repeats, quick: {
+        'repeats': repeats, 'duration': 4.0 if quick else 8.0}),
 }
 DOC = os.path.join(benchlib.REPO, 'docs', 'performance.md')
 BEGIN, END = '<!-- bench:results:begin -->', '<!-- bench:results:end -->'
@@ -69,8 +71,12 @@ def run_sections(sections, repeats, quick):
         modules[name] = module = importlib.import_module(module_name)
         began, load = time.perf_counter(), os.getloadavg()[0]
         _log(f'{name} ...')
+        started = datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')
         results[name] = module.run(**options(repeats, quick), log=_log)
         results[name]['load_average'] = {'start': load, 'end': os.getloadavg()[0]}
+        # its own run, told apart from the others' when merged (--merge)
+        results[name]['run'] = {'started': started, 'git': benchlib.git_revision(),
+                                'repeats': repeats, 'quick': quick}
         _log(f'{name}: {time.perf_counter() - began:.0f} s, load average {load:.2f} '
              f'-> {os.getloadavg()[0]:.2f}')
     return results, modules
@@ -103,6 +109,9 @@ def main(argv=None):
                         help='directory for latest.json and latest.md')
     parser.add_argument('--no-doc', action='store_true',
                         help='leave docs/performance.md as it is')
+    parser.add_argument('--merge', action='store_true',
+                        help='keep the other sections of the existing latest.json: '
+                             'replace only those run (each keeps its own "run")')
     args = parser.parse_args(argv)
     unknown = sorted(set(args.sections) - set(SECTIONS))
     if unknown:
@@ -121,7 +130,16 @@ def main(argv=None):
     results.update(found)
     results['seconds'] = time.perf_counter() - began
     results['load_average_end'] = list(os.getloadavg())
-    benchlib.write_json(os.path.join(args.out, 'latest.json'), results)
+    latest = os.path.join(args.out, 'latest.json')
+    if args.merge and os.path.exists(latest):
+        # the earlier run's header and sections, these sections replaced
+        note = (f'{", ".join(found)}: measured alone by {results["command"]} on '
+                f'{results["machine"]["git"]}, {results["started"]}')
+        results = dict(benchlib.read_json(latest), **found)
+        results['notes'] = '; '.join(filter(None, [results.get('notes'), note]))
+        modules.update({name: importlib.import_module(SECTIONS[name][0])
+                        for name in SECTIONS if name in results and name not in modules})
+    benchlib.write_json(latest, results)
     tables = report.markdown(results, {name: module.markdown for name, module in
                                        modules.items() if hasattr(module, 'markdown')})
     with open(os.path.join(args.out, 'latest.md'), 'w', encoding='utf-8') as stream:
@@ -131,7 +149,7 @@ def main(argv=None):
         if update_doc(tables):
             _log(f'updated {os.path.relpath(DOC, benchlib.REPO)}')
     _log(f'wrote {os.path.relpath(args.out, benchlib.REPO)}/latest.json and latest.md '
-         f'in {results["seconds"]:.0f} s')
+         f'in {time.perf_counter() - began:.0f} s')
     return 0
 
 

@@ -71,7 +71,8 @@ def test_the_results_table_follows_the_sections_the_run_has():
         results = json.load(stream)
     whole = generate.results_table(results)
     some = copy.deepcopy(results)
-    for section in ('model', 'loop', 'latency', 'replay', 'flood', 'fleet'):
+    for section in ('model', 'loop', 'latency', 'replay', 'flood', 'fleet',
+                    'joints'):
         some.pop(section, None)
     table = generate.results_table(some)
     rows = [line for line in table.splitlines() if line.startswith('| ')]
