@@ -31,14 +31,15 @@ import sys
 import time
 
 from steer_feedback.tools import drives, streaming
-from steer_feedback.tools.bag_io import read_inputs, remove_output, STORAGES
+from steer_feedback.tools.bag_io import remove_output, STORAGES
 from steer_feedback.tools.errors import node_settings, run_command, ToolError
 from steer_feedback.tools.live import LiveError, LiveReplay
 from steer_feedback.tools.live import LOCKSTEP_MISSING, LOCKSTEP_TIMEOUT
+from steer_feedback.tools.live import NODE_INPUT_DEPTH
 from steer_feedback.tools.outputs import agreement, read_outputs
-from steer_feedback.tools.outputs import write_output
 from steer_feedback.tools.progress import progress_bar
-from steer_feedback.tools.stream_io import bag_duration
+from steer_feedback.tools.stream_io import (BackgroundWriter, bag_duration,
+                                            DriveSource)
 from steer_feedback.tools.topic_map import ALL_INPUTS, INPUTS, OUTPUTS
 from steer_feedback.tools.topic_map import parse_topic_map
 from steer_feedback.topics import MOMENT_TOPIC, TORQUE_TOPIC
@@ -340,38 +341,65 @@ def _live(parser, args, ros_args):
     if os.path.lexists(args.output) and not args.force:
         raise ToolError(f'OUTPUT {args.output} exists already; remove it '
                         'or pass --force')
-    contents = read_inputs(args.input, topic_map)
-    _report_inputs(contents)
-    if args.lockstep and not args.clock:
-        parser.error('--lockstep needs --clock')
-    span = [s.stamps for s in (*contents.series.values(),
-                               *contents.messages.values()) if len(s.stamps)]
-    bar = progress_bar((max(int(s[-1]) for s in span) - contents.start) * 1e-9
-                       if span else 0.0, quiet=args.quiet,
-                       desc=os.path.basename(os.path.normpath(args.input)))
-    live = LiveReplay(contents, args.clock_hz if args.clock else None,
-                      wait=args.wait, tail=args.tail, ros_args=ros_args,
-                      lockstep=args.lockstep, progress=bar.advance_to)
-    with bar:
-        received = live.run()
-    counts = {t: len(received[t][0]) for t in OUTPUTS}
-    lost = live.shortfall()
-    _prepare_output(args.output, args.force)
-    write_output(args.output, contents, received, storage=args.storage,
-                 custom={'steer_feedback.replay': 'live',
-                         'steer_feedback.clock_hz': (
-                             f'{args.clock_hz:g}' if args.clock else 'none'),
-                         'steer_feedback.lockstep': str(args.lockstep),
-                         'steer_feedback.inputs_lost': (
-                             'unknown' if lost is None else str(sum(
-                                 lost.values())))},
-                 until=live.published_until(),
-                 messages=live.wrench_messages())
+    source = DriveSource(args.input, topic_map)
+    try:
+        _report_inputs(source.contents)
+        if args.lockstep and not args.clock:
+            parser.error('--lockstep needs --clock')
+        live = _run_live(args, ros_args, source)
+    finally:
+        source.close()
+    return _report_live(args, live)
+
+
+def _run_live(args, ros_args, source):
+    """Play the bag into the node, the output written meanwhile."""
+    custom = {'steer_feedback.replay': 'live',
+              'steer_feedback.clock_hz': (f'{args.clock_hz:g}' if args.clock
+                                          else 'none'),
+              'steer_feedback.lockstep': str(args.lockstep)}
+    spec = streaming.writer_spec(source.contents, None, storage=args.storage,
+                                 custom=custom)
+    spec.update(late_typed=True, replace=args.force)
+    # Its own process, started before rclpy (which runs threads).
+    writer = BackgroundWriter(args.output, None, spec)
+    try:
+        bar = progress_bar(bag_duration(args.input), quiet=args.quiet,
+                           desc=os.path.basename(os.path.normpath(
+                               args.input)))
+        live = LiveReplay(source, args.clock_hz if args.clock else None,
+                          writer=writer, wait=args.wait, tail=args.tail,
+                          ros_args=ros_args, lockstep=args.lockstep,
+                          progress=bar.advance_to)
+        with bar:
+            live.run()
+        lost = live.shortfall()
+        live.finish({'steer_feedback.inputs_lost': (
+            'unknown' if lost is None else str(sum(lost.values())))})
+        writer.close()
+        writer = None
+    finally:
+        if writer is not None:
+            writer.abort()
+    return live
+
+
+def _report_live(args, live):
+    """Print what the live replay did; return the exit status."""
+    counts, lost = live.received, live.shortfall()
     print(f'replay live: published {live.published} messages'
           f'{" and /clock at %g Hz" % args.clock_hz if args.clock else ""};'
           f' received {counts[TORQUE_TOPIC]} torque and '
           f'{counts[MOMENT_TOPIC]} moment messages; publishing was at '
           f'most {live.late_max * 1e3:.1f} ms late; wrote {args.output}')
+    crowded = {t: n for t, n in live.crowded.items() if n > NODE_INPUT_DEPTH}
+    if crowded:
+        text = ', '.join(f'{n} of {t}' for t, n in crowded.items())
+        print(f'note: up to {text} come between two /clock messages, more '
+              f'than the node keeps of an input between its drains '
+              f'({NODE_INPUT_DEPTH}): it loses the older ones unless it '
+              'drains them between its ticks; a faster --clock-hz keeps '
+              'them', file=sys.stderr)
     if lost is None:
         print('note: the node reported no input counts in /diagnostics: '
               'messages lost in transit cannot be counted', file=sys.stderr)

@@ -51,8 +51,8 @@ from steer_feedback.tools.bag_io import (_check_path, _message_series,
                                          BagContents, BagError,
                                          check_new_output, FLOAT64,
                                          FLOAT64_MSGDEF, FLOAT64_RIHS01,
-                                         MessageSeries, Series, WRENCH,
-                                         wrench_cdr)
+                                         MessageSeries, remove_output,
+                                         Series, WRENCH, wrench_cdr)
 from steer_feedback.tools.outputs import csv_header, csv_lines
 from steer_feedback.tools.topic_map import ALL_INPUTS, MESSAGE_INPUTS
 from steer_feedback.tools.topic_map import OUTPUTS, WRENCH_OUTPUTS
@@ -89,6 +89,22 @@ class OutputPiece(NamedTuple):
     ticks: np.ndarray  # ns
     columns: dict  # drive.ROWS -> values per tick
     tires: dict  # wrench topic -> (stamps, side, load, moment)
+
+
+class ReceivedPiece(NamedTuple):
+    """
+    What a live replay writes of one stretch of bag time.
+
+    inputs: an InputPiece (its messages' decoded items may be None);
+    outputs: [(topic, stamps [ns], values)] of OUTPUTS, as received;
+    wrenches: [(topic, stamps [ns], CDR bytes)] of WRENCH_OUTPUTS;
+    custom: metadata to set (or None), for the last piece.
+    """
+
+    inputs: InputPiece
+    outputs: list
+    wrenches: list
+    custom: dict = None
 
 
 class DriveSource:
@@ -199,8 +215,11 @@ class OutputWriter:
     spec: {'storage', 'custom' (metadata), 'series' (the Float64 input
     topics, in bag_io.INPUTS order), 'typed' ([(topic, message type)] of
     the message inputs), 'frames' (the wheels' frames), 'start' (ns, the
-    first input's stamp, for the CSV's times)}.  The bag is opened at the
-    first piece and appears at ``path`` only when closed complete.
+    first input's stamp, for the CSV's times)}, and optionally 'replace'
+    (an output that exists is replaced when the new one is complete) and
+    'late_typed' (typed topics may appear after the first piece: a live
+    replay's wrenches).  The bag is opened at the first piece and appears
+    at ``path`` only when closed complete.
     """
 
     def __init__(self, path, csv_path, spec):
@@ -210,14 +229,17 @@ class OutputWriter:
         self.seconds = 0.0  # wall time spent writing
         self._writer = self._work = self._csv = None
         self._connections, self._typed = [], []
-        if self.path is not None:
+        if self.path is not None and not (
+                spec.get('replace') and os.path.lexists(self.path)):
             check_new_output(self.path, spec['storage'])
 
     def write(self, piece):
         """Write one piece (its stamps after every one written before)."""
         began = time.perf_counter()
         try:
-            if self.path is not None:
+            if isinstance(piece, ReceivedPiece):
+                self._write_received(piece)
+            elif self.path is not None:
                 self._write_bag(piece)
             if self.csv_path is not None:
                 self._write_csv(piece)
@@ -233,7 +255,8 @@ class OutputWriter:
             (topic, WRENCH) for topic in WRENCH_OUTPUTS
             if len(piece.tires.get(topic, ((),))[0])]
         writer_class = (bag_fastpath.writer_class(storage)
-                        if not self._typed else None) or Writer
+                        if not self._typed and not spec.get('late_typed')
+                        else None) or Writer
         parent = path.parent if str(path.parent) else Path('.')
         self._work = Path(tempfile.mkdtemp(prefix='.' + path.name + '.',
                                            dir=parent))
@@ -284,6 +307,45 @@ class OutputWriter:
             else:
                 _write_messages(self._writer, self._connections, series)
 
+    def _write_received(self, piece):
+        """Write a live replay's piece: inputs, and outputs as received."""
+        if piece.custom:
+            self.spec['custom'] = dict(self.spec['custom'] or {},
+                                       **piece.custom)
+        _check_stamps(self.path, OutputPiece(
+            piece.inputs, np.empty(0, np.int64), {}, {}))
+        if any(len(s) and s.min() < 0 for _, s, _ in piece.outputs):
+            raise BagError(f'{self.path}: cannot write stamps before 1970')
+        if self._writer is None:
+            self._open(OutputPiece(piece.inputs, None, {}, {}))
+        with _writing(self.path):
+            for key, value in (piece.custom or {}).items():
+                self._writer.set_custom_data(key, value)
+            wrenches = {topic: (stamps, raw)
+                        for topic, stamps, raw in piece.wrenches
+                        if len(stamps)}
+            for topic in WRENCH_OUTPUTS:  # a connection once they come
+                if topic in wrenches and (topic, WRENCH) not in self._typed:
+                    self._typed.append((topic, WRENCH))
+                    self._connections.append(self._writer.add_connection(
+                        '/' + topic.lstrip('/'), WRENCH,
+                        typestore=_typestore()))
+            series = [(t, *piece.inputs.series[t])
+                      for t in self.spec['series']] + list(piece.outputs)
+            messages = []
+            for topic, kind in self._typed:
+                if kind == WRENCH:
+                    stamps, raw = wrenches.get(
+                        topic, (np.empty(0, np.int64), []))
+                else:
+                    stamps, _, raw = piece.inputs.messages[topic]
+                messages.append((topic, kind, stamps, list(raw)))
+            if self._typed:
+                _write_mixed(self._writer, self._connections, series,
+                             messages)
+            else:
+                _write_messages(self._writer, self._connections, series)
+
     def _write_csv(self, piece):
         if self._csv is None:
             tmp = Path(str(self.csv_path) + '.part')
@@ -321,6 +383,8 @@ class OutputWriter:
         with _writing(self.path):
             writer.close()
             bag_dir = self._work / 'bag'
+            if self.spec.get('replace') and os.path.lexists(self.path):
+                remove_output(self.path)
             if self.path.suffix == '.mcap':
                 (inner,) = bag_dir.glob('*.mcap')
                 os.replace(inner, self.path)

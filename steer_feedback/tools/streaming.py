@@ -110,12 +110,17 @@ class _Torque:
 
 
 def writer_spec(contents, config, *, storage, custom, start=0):
-    """Return the spec of stream_io.OutputWriter for a drive's output."""
+    """
+    Return the spec of stream_io.OutputWriter for a drive's output.
+
+    config None: a live replay's output, whose wrenches come as received.
+    """
     return {'storage': storage, 'custom': custom,
             'series': [t for t in INPUTS if t in contents.series],
             'typed': [(t, MESSAGE_INPUTS[t]) for t in MESSAGE_INPUTS
                       if t in contents.messages],
-            'frames': (config.left_wheel_frame, config.right_wheel_frame),
+            'frames': ((config.left_wheel_frame, config.right_wheel_frame)
+                       if config is not None else (None, None)),
             'start': start}
 
 

@@ -22,11 +22,13 @@ of M_f,lim = 68.5 N m (docs/replay.md):
 
 * use_sim_time with --lockstep (the replay waits for the node's tick
   after each /clock message): the node ticks once per clock message on the
-  interval mean of that interval's inputs, whatever the load.  With every
-  input delivered (the replay counts them from the node's /diagnostics;
-  a run that lost some is run once more), /clock at 40 Hz agrees with
-  offline --clock-hz 40, with 1 kHz offline ticks and with a 1 kHz /clock
-  within 1 %, and a 1 kHz /clock with 1 kHz offline ticks within 0.5 %.
+  interval mean of that interval's inputs, whatever the load, and gets
+  every input (the replay counts them from the node's /diagnostics) when
+  a clock interval holds no more of an input than the node keeps between
+  two ticks (10): /clock at 125 Hz agrees with offline --clock-hz 125,
+  with 1 kHz offline ticks and with a 1 kHz /clock within 1 %, and a
+  1 kHz /clock with 1 kHz offline ticks within 0.5 %.  At 40 Hz (25 of
+  each input an interval) the replay says the node drops the older ones.
 * In real time (/clock at 40 Hz as ros2 bag play --clock sends it) the
   node's clock and the replay's drift apart by DDS and scheduling delays
   (a few ms, at up to 262 N m/s of moment change while pivot steering;
@@ -50,8 +52,9 @@ from steer_feedback.tools.outputs import timing_band_excess
 from steer_feedback.tools.timeline import clock_times
 from steer_feedback.topics import MOMENT_TOPIC, RATE_TOPIC
 from support import PAPER_PARAMS
+from support.bags import inputs_lost
 from support.dds import start_node, stop_node
-from support.live import live_replay, run_complete, run_with_node
+from support.live import live_replay, run_with_node
 
 LIMIT = SteeringMomentModel().moment_limit  # the shipped parameters
 SIM = ['-p', 'use_sim_time:=true']
@@ -66,7 +69,8 @@ def short_bag(scenario_bags):
 def offline(inputs, replays, paper_settings):
     """Offline replays of the short bag: 1 kHz ticks, a 40 Hz /clock."""
     return {None: replays['short'],
-            40.0: replay(inputs['short'], *paper_settings, clock_hz=40.0)}
+            40.0: replay(inputs['short'], *paper_settings, clock_hz=40.0),
+            125.0: replay(inputs['short'], *paper_settings, clock_hz=125.0)}
 
 
 def moment_agreement(result, output):
@@ -166,30 +170,40 @@ def test_sim_time_40_hz_clock_in_real_time(short_bag, offline, tmp_path):
 def test_sim_time_coarse_and_fine_clock_in_lockstep(
         short_bag, offline, tmp_path):
     # --lockstep waits for the node's tick after each clock message: the
-    # node's inputs are exactly those of each interval, whatever the load.
-    coarse, fine = tmp_path / 'lock40', tmp_path / 'lock1k'
-    lost = run_complete(short_bag, coarse, SIM, ['--clock', '--lockstep'])
-    lost += run_complete(short_bag, fine, SIM, ['--clock', '--clock-hz',
-                                                '1000', '--lockstep'])
-    modelled, coarse_series = moment_agreement(offline[40.0], coarse)
+    # node's inputs are exactly those of each interval, whatever the load,
+    # and every one reaches it: a clock interval holds at most 8 of each
+    # 1 kHz input, fewer than the node keeps between two ticks (10).
+    coarse, fine = tmp_path / 'lock125', tmp_path / 'lock1k'
+    done = run_with_node(short_bag, coarse, SIM,
+                         ['--clock', '--clock-hz', '125', '--lockstep'])
+    assert 'between two /clock messages' not in done.stderr
+    run_with_node(short_bag, fine, SIM, ['--clock', '--clock-hz', '1000',
+                                         '--lockstep'])
+    assert inputs_lost(coarse) == 0
+    assert inputs_lost(fine) == 0
+    modelled, coarse_series = moment_agreement(offline[125.0], coarse)
     measured, _ = moment_agreement(offline[None], coarse)
     exact, fine_series = moment_agreement(offline[None], fine)
     both = agreement(fine_series[MOMENT_TOPIC], coarse_series[MOMENT_TOPIC])
-    print('lockstep: 40 Hz vs offline 40 Hz:', modelled, 'vs 1 kHz:',
-          measured, '1 kHz vs offline:', exact, '40 Hz vs 1 kHz:', both)
-    assert len(set(coarse_series[MOMENT_TOPIC][0].tolist())) == 121
+    print('lockstep: 125 Hz vs offline 125 Hz:', modelled, 'vs 1 kHz:',
+          measured, '1 kHz vs offline:', exact, '125 Hz vs 1 kHz:', both)
+    assert len(set(coarse_series[MOMENT_TOPIC][0].tolist())) == 376
     assert len(set(fine_series[MOMENT_TOPIC][0].tolist())) == 3001
-    if lost:  # twice: the machine loses messages; judge as real time
-        for reference, live in (
-                ((offline[40.0].stamps, offline[40.0].moment),
-                 coarse_series[MOMENT_TOPIC]),
-                ((offline[None].stamps, offline[None].moment),
-                 coarse_series[MOMENT_TOPIC]),
-                ((offline[None].stamps, offline[None].moment),
-                 fine_series[MOMENT_TOPIC]),
-                (fine_series[MOMENT_TOPIC], coarse_series[MOMENT_TOPIC])):
-            within_timing_band(reference, live)
-        return
     for stats in (modelled, measured, both):
         assert stats['max'] < 0.01 * LIMIT
     assert exact['max'] < 0.005 * LIMIT
+
+
+def test_a_coarse_lockstep_clock_says_the_node_drops_inputs(
+        short_bag, tmp_path):
+    # 40 Hz against 1 kHz inputs: 25 of each input per clock interval,
+    # more than the node keeps of one between its drains (keep last 10):
+    # the replay says so, and counts what the node did not take.
+    output = tmp_path / 'lock40'
+    done = run_with_node(short_bag, output, SIM, ['--clock', '--lockstep'])
+    assert ('up to 25 of steering/angle, 25 of steering/rate, 25 of '
+            'wheel/speed come between two /clock messages') in done.stderr
+    lost = inputs_lost(output)  # counted: inf would be 'unknown'
+    assert lost < 3 * 3001
+    if lost:
+        assert 'warning: the node did not get' in done.stderr
