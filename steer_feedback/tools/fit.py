@@ -30,6 +30,7 @@ import time
 
 from steer_feedback.tools.errors import node_settings, run_command
 from steer_feedback.tools.errors import ToolError
+from steer_feedback.tools.progress import progress_bar
 
 PROG = 'fit'
 DEFAULT_FIT_RATE_HZ = 200.0
@@ -122,25 +123,22 @@ def _read_drive(args):
                     parse_topic_map(args.topic_map), args.torque_is)
 
 
-def _progress(args, total, description):
-    """Return (update, close) of a progress bar on a terminal, else no-ops."""
-    if args.quiet or not sys.stderr.isatty():
-        return None, lambda: None
-    from tqdm import tqdm
-    bar = tqdm(total=total, desc=description, unit='tick', leave=False,
-               file=sys.stderr)
-    return bar.update, bar.close
-
-
 def _run(args, drive, label, rate_hz, work, *, runs=1):
-    """Run work(progress) under a progress bar of the loop's ticks."""
+    """
+    Run work(progress) under a progress bar of the drive's time.
+
+    progress(ticks) is called with the loop's ticks done since the last
+    call; the bar (tools.progress, on a terminal only and not with
+    --quiet) shows them as bag time, ``runs`` times the drive's.
+    """
     from steer_feedback.tools.fit_model import tick_times
-    update, close = _progress(
-        args, runs * len(tick_times(drive, rate_hz)), label)
-    try:
+    ticks = len(tick_times(drive, rate_hz))
+    bar = progress_bar(runs * ticks / rate_hz, desc=label, quiet=args.quiet)
+
+    def update(count):
+        bar.advance_to(bar.n + count / rate_hz)
+    with bar:
         return work(update)
-    finally:
-        close()
 
 
 def _fit(args, drive):

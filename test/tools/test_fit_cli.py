@@ -277,7 +277,9 @@ def test_a_progress_bar_on_a_terminal_only(drive_csv, capsys):
     path, _, _ = drive_csv
     argv = ['--csv', path, *COLUMNS, '--fit', 'output.gain',
             '--fit-rate-hz', str(RATE_HZ), '--no-check']
-    assert 'fit runs' in on_a_terminal(argv)
+    drawn = on_a_terminal(argv)
+    # tools.progress's bar, as replay's: bag time, real-time factor.
+    assert 'fit runs' in drawn and 's of bag time' in drawn, drawn
     quiet = on_a_terminal(argv + ['--quiet'])
     assert 'fit runs' not in quiet and 'R^2' not in quiet
     status, out, err = run(argv, capsys)  # stderr not a terminal
