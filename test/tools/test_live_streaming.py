@@ -133,7 +133,7 @@ def messages_of(path):
     return found, topics, meta['rosbag2_bagfile_information']['custom_data']
 
 
-def play(bag, out, clock_hz, window_s):
+def play(bag, out, clock_hz, window_s, node_class=None, wait=10.0):
     """Play ``bag`` into the stand-ins, the output streamed to ``out``."""
     source = DriveSource(bag)
     try:
@@ -142,10 +142,10 @@ def play(bag, out, clock_hz, window_s):
         spec['late_typed'] = True
         writer = OutputWriter(out, None, spec)
         live = LiveReplay(source, clock_hz, writer=writer, settle=0.0,
-                          tail=0.0, log=lambda text: None)
+                          tail=0.0, log=lambda text: None, wait=wait)
         live.window_s = window_s
         live._counts = (time.monotonic(), {})  # no /diagnostics to wait on
-        node = Node(live)
+        node = (node_class or Node)(live)
         schedules = Schedules(source, window_s, clock_hz)
         publishers = {t: node.publisher(k) for k, t in enumerate(ALL_INPUTS)}
         try:
@@ -216,6 +216,53 @@ def test_streamed_live_replay_publishes_and_writes_as_the_whole(
     assert received[OUTPUTS[0]] == len({
         s for s, k in zip(stamps, kinds) if k == CLOCK_KIND})
     assert len(streamed) > 2 * len(kinds) // 3
+
+
+class LateNode(Node):
+    """
+    A node whose first tick's outputs are lost: sent before DDS matched.
+
+    Its /diagnostics come every 20 ms meanwhile.
+    """
+
+    def __init__(self, live):
+        super().__init__(live)
+        self.stop = threading.Event()
+        self.lost = []
+
+        def report():
+            while not self.stop.wait(0.02):
+                live._on_diagnostics(diagnostics({}))
+        threading.Thread(target=report, daemon=True).start()
+
+    def tick(self, stamp):
+        if not self.lost:
+            self.lost.append(stamp)
+            self.ticks += 1
+            return
+        super().tick(stamp)
+
+
+def test_a_tick_lost_at_the_start_is_not_the_only_one(
+        scenario_bags, tmp_path):
+    """
+    Wait for the node's outputs by its state, not a time budget.
+
+    A clock held at the bag's start ticks the node once: were that tick's
+    outputs lost, the replay would wait its --wait (here 0.5 s) and fail.
+    It starts the clock before the bag and moves it on as the node shows
+    life, then ticks it at the start, before any input.
+    """
+    live, node, received = play(scenario_bags['short'], tmp_path / 'out',
+                                40.0, window_s=10.0, node_class=LateNode,
+                                wait=0.5)
+    node.stop.set()
+    start = live._start
+    assert node.lost and node.lost[0] < start
+    handshake = [v for k, v in node.published if k == CLOCK_KIND][:3]
+    assert handshake[0] == node.lost[0] < handshake[1] <= start
+    assert node.outputs[OUTPUTS[0]][0][0] == start  # its tick at start
+    assert received[OUTPUTS[0]] == 121
 
 
 def test_clock_intervals_count_the_most_messages_of_an_input(
