@@ -25,7 +25,8 @@ inputs are published as the bag holds them, byte for byte.  It counts, from the 
 /diagnostics, how many of the inputs the node took.  See docs/replay.md.
 
 Streamed, as the offline replay: a thread reads the bag a window of bag
-time ahead (stream_io.DriveSource), and at each window's start what has
+time ahead (stream_io.DriveSource), and at each window's start (and
+every WINDOW_S of bag time, as in a long gap without inputs) what has
 been published and received before it goes to the writer (a
 stream_io.ReceivedPiece): the inputs stamped before the cut and the
 outputs stamped before it.  The cut is the first stamp of the window
@@ -405,6 +406,7 @@ class LiveReplay:
         perf, sleep = time.perf_counter, time.sleep
         self._wall0 = wall0 = perf()
         progress, mark = self.progress, start + PROGRESS_STEP
+        window = cut = int(self.window_s * 1e9)  # ns, between two cuts
         while item is not None and not self.interrupted:
             inputs, stamps, kinds, payloads = item
             for stamp, kind, value in zip(stamps, kinds, payloads):
@@ -417,8 +419,10 @@ class LiveReplay:
                 if self.interrupted:
                     self._last_stamp = stamp
                     break
-                if inputs is not None:  # the window's first: a cut
+                if inputs is not None or stamp >= cut:  # a window on
                     self._flush(stamp)
+                    cut = stamp + window
+                if inputs is not None:  # the window's first
                     self._pending = joined(self._pending, inputs)
                     inputs = None
                 if kind == CLOCK_KIND:

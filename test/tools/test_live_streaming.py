@@ -140,7 +140,7 @@ def play(bag, out, clock_hz, window_s, node_class=None, wait=10.0):
         spec = writer_spec(source.contents, None, storage='mcap',
                            custom=dict(CUSTOM))
         spec['late_typed'] = True
-        writer = OutputWriter(out, None, spec)
+        writer = SizedWriter(out, None, spec)
         live = LiveReplay(source, clock_hz, writer=writer, settle=0.0,
                           tail=0.0, log=lambda text: None, wait=wait)
         live.window_s = window_s
@@ -157,7 +157,23 @@ def play(bag, out, clock_hz, window_s, node_class=None, wait=10.0):
         writer.close()
     finally:
         source.close()
+    live.sizes = writer.sizes
     return live, node, received
+
+
+class SizedWriter(OutputWriter):
+    """An OutputWriter that notes what each piece holds: inputs, outputs."""
+
+    def __init__(self, *args):
+        super().__init__(*args)
+        self.sizes = []
+
+    def write(self, piece):
+        self.sizes.append((
+            sum(len(s) for s, _ in piece.inputs.series.values())
+            + sum(len(s) for s, _, _ in piece.inputs.messages.values()),
+            sum(len(s) for _, s, _ in piece.outputs)))
+        super().write(piece)
 
 
 class _ClockMessage:
@@ -216,6 +232,12 @@ def test_streamed_live_replay_publishes_and_writes_as_the_whole(
     assert received[OUTPUTS[0]] == len({
         s for s, k in zip(stamps, kinds) if k == CLOCK_KIND})
     assert len(streamed) > 2 * len(kinds) // 3
+    # Written a window at a time (cut at a window's start, or at the
+    # latest clock up to a period before it): bounded whatever the length.
+    span = 0.37 + 1.0 / clock_hz  # s of bag time in a piece at most
+    assert len(live.sizes) >= 3.0 / 0.37
+    assert max(n for n, _ in live.sizes) <= 3 * (span * 1000 + 1)
+    assert max(n for _, n in live.sizes) <= len(OUTPUTS) * (span * 40 + 2)
 
 
 class LateNode(Node):
