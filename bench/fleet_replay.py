@@ -29,11 +29,19 @@ parts     read, loop and write seconds of the default (60 s) drive, from
           own process while the loop runs, so write <= loop means the
           output costs no time of its own; wall is the whole.
 jobs      JOB_DRIVES copies of the 60 s drive, `replay offline ... -o DIR
-          --jobs 1` then `--jobs 2`, one after the other in one run: the
-          ratio of their wall times.
+          --jobs 1` and `--jobs 2`, one after the other in one run, the
+          order swapped at each repeat (a load that drifts then favours
+          neither): the ratio of their wall times.  With each, the CPU
+          seconds its processes used over its wall time (the cores it got:
+          about 1 for --jobs 1; 2 for --jobs 2 only on a machine with two
+          idle cores), and the load average, so that a speed-up short of 2
+          is told from a machine that had no second core to give.
+          Each drive takes about 10 s of loop; a worker's start (spawn, its
+          imports) about 1 s, once per worker, so it does not dominate.
 """
 
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -80,8 +88,19 @@ def _hwm_kib(pid):
     return None
 
 
+def _children_cpu_s():
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
 def cli_peak(args):
-    """Run `replay offline ARGS`; return (wall s, {pid: peak RSS kiB})."""
+    """
+    Run `replay offline ARGS`; return what it took.
+
+    (wall s, {pid: peak RSS kiB}, its stdout, its pid, CPU s of it and
+    of the processes it waited for).
+    """
+    cpu = _children_cpu_s()
     began = time.perf_counter()
     process = subprocess.Popen(
         [sys.executable, '-m', 'steer_feedback.replay', 'offline', *args],
@@ -95,9 +114,10 @@ def cli_peak(args):
                 peaks[pid] = max(hwm, peaks.get(pid, 0))
         time.sleep(POLL_S)
     out, err = process.communicate()
+    wall = time.perf_counter() - began
     if process.returncode != 0:
         raise RuntimeError(f'replay offline {args}: {err.decode()[-500:]}')
-    return time.perf_counter() - began, peaks, out.decode()
+    return wall, peaks, out.decode(), process.pid, _children_cpu_s() - cpu
 
 
 def memory(workdir, durations, log):
@@ -106,8 +126,8 @@ def memory(workdir, durations, log):
     for duration in durations:
         bag = write_drive(os.path.join(workdir, f'in-{duration:g}'), duration)
         out = os.path.join(workdir, f'out-{duration:g}')
-        wall, peaks, said = cli_peak([bag, '-o', out, '--quiet'])
-        main = peaks.pop(min(peaks))  # the replay's own process came first
+        wall, peaks, said, pid, _ = cli_peak([bag, '-o', out, '--quiet'])
+        main = peaks.pop(pid)  # (pids wrap: the smallest is not the first)
         row = {'duration_s': duration, 'wall_s': wall,
                'x_realtime': duration / wall,
                'main_peak_mb': main / 1024,
@@ -139,21 +159,23 @@ def parts(workdir, repeats):
 
 
 def jobs(workdir, repeats):
-    """Wall [s] of JOB_DRIVES drives with --jobs 1 and --jobs 2."""
+    """Wall [s], cores used and load of JOB_DRIVES drives, --jobs 1 and 2."""
     drives = os.path.join(workdir, 'drives')
     os.mkdir(drives)
     first = write_drive(os.path.join(drives, 'drive-0'), DEFAULT)
     for k in range(1, JOB_DRIVES):
         shutil.copytree(first, os.path.join(drives, f'drive-{k}'))
-    walls = {1: [], 2: []}
+    walls, cores, loads = {1: [], 2: []}, {1: [], 2: []}, {1: [], 2: []}
     for repeat in range(repeats):
-        for count in (1, 2):  # side by side in time
+        for count in ((1, 2) if repeat % 2 == 0 else (2, 1)):
             out = os.path.join(workdir, f'jobs{count}-{repeat}')
-            wall, _, _ = cli_peak([drives, '-o', out, '--jobs', str(count),
-                                   '--quiet'])
+            loads[count].append(os.getloadavg()[0])
+            wall, _, _, _, cpu = cli_peak([drives, '-o', out, '--jobs',
+                                           str(count), '--quiet'])
             walls[count].append(wall)
+            cores[count].append(cpu / wall)
             shutil.rmtree(out, ignore_errors=True)
-    return walls
+    return walls, cores, loads
 
 
 def run(repeats=3, quick=False, log=print, durations=None):
@@ -161,7 +183,7 @@ def run(repeats=3, quick=False, log=print, durations=None):
     with tempfile.TemporaryDirectory(prefix='bench-fleet-') as workdir:
         rows = memory(workdir, durations, log)
         timed = parts(workdir, repeats)
-        walls = jobs(workdir, max(1, repeats // 3) if not quick else 1)
+        walls, cores, loads = jobs(workdir, 1 if quick else max(2, repeats))
     peaks = {row['duration_s']: row['peak_mb'] for row in rows}
     results = {'rate_hz': RATE_HZ, 'drives': rows,
                'peak_mb_longest': peaks[durations[-1]],
@@ -174,6 +196,8 @@ def run(repeats=3, quick=False, log=print, durations=None):
                    timed['write_s'], timed['loop_s'])]),
                'job_drives': JOB_DRIVES,
                'jobs1_s': spread(walls[1]), 'jobs2_s': spread(walls[2]),
+               'jobs1_cores': spread(cores[1]), 'jobs2_cores': spread(cores[2]),
+               'jobs_load_average': spread(loads[1] + loads[2]),
                'jobs_speedup': spread([a / b for a, b in zip(walls[1],
                                                              walls[2])])}
     log(f'  fleet: peak {results["peak_mb_longest"]:.0f} MB at {durations[-1]:g} s, '
@@ -182,7 +206,10 @@ def run(repeats=3, quick=False, log=print, durations=None):
         f'{results["read_s"]["median"]:.2f} s, loop {results["loop_s"]["median"]:.2f} s, '
         f'write {results["write_s"]["median"]:.2f} s (in parallel), wall '
         f'{results["wall_s"]["median"]:.2f} s; --jobs 2 vs 1: '
-        f'{results["jobs_speedup"]["median"]:.2f}x')
+        f'{results["jobs_speedup"]["median"]:.2f}x, using '
+        f'{results["jobs2_cores"]["median"]:.2f} cores (--jobs 1: '
+        f'{results["jobs1_cores"]["median"]:.2f}) at load '
+        f'{results["jobs_load_average"]["median"]:.1f}')
     return results
 
 
@@ -197,7 +224,11 @@ def markdown(results):
                 f'{results["read_s"]["median"]:.3f} s, loop {results["loop_s"]["median"]:.3f} s, '
                 f'write {results["write_s"]["median"]:.3f} s (its own process, meanwhile), '
                 f'wall {results["wall_s"]["median"]:.3f} s; {results["job_drives"]} drives '
-                f'`--jobs 2` against `--jobs 1`: {results["jobs_speedup"]["median"]:.2f}x.')
+                f'`--jobs 2` against `--jobs 1`: {results["jobs_speedup"]["median"]:.2f}x'
+                + (f' on {results["jobs2_cores"]["median"]:.2f} cores (`--jobs 1`: '
+                   f'{results["jobs1_cores"]["median"]:.2f}) at load average '
+                   f'{results["jobs_load_average"]["median"]:.1f}'
+                   if 'jobs2_cores' in results else '') + '.')
     return '\n'.join(text) + '\n'
 
 
