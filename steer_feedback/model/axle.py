@@ -81,13 +81,19 @@ kingpin through its contact point still lifts the car, because its centre
 swings on a circle about the axis).  Zero at the centre for equal loads,
 growing with the angle, centring both ways.
 
+phi is not the road-wheel angle delta (the heading in the road plane,
+what road_wheel_angles gives): eqs K1-K3 (``steering_axis_rotation``)
+give phi for a delta exactly, about delta / e_z, and the gravity part is
+reported conjugate to delta, like the other parts: -F_z dH/ddelta =
+M_g dphi/ddelta.  (Until issue 19 phi was taken equal to delta, which
+left the gravity part about 9 % low at 24 deg of road wheel.)
+
 Known differences
 -----------------
-* The rotation about the steering axis is taken equal to the road-wheel
-  angle (the heading change is e_z times the axis rotation to first
-  order, 2.6 % less for the defaults); moments about z (aligning,
-  contact patch, side force on the trail) are counted as moments
-  conjugate to the road-wheel angle.
+* The moments about z (aligning, contact patch, side force on the
+  trail) are counted as moments conjugate to the road-wheel angle, which
+  is exact at the centre (a moment M_z about z does M_z e_z dphi of work,
+  and ddelta = e_z dphi there).
 * No static camber, no toe, no compliance; the tire is a thin disc (a
   toroidal tread changes only the second-order camber term).
 * No longitudinal forces: the scrub radius times the tractive or braking
@@ -102,7 +108,8 @@ angles at 0 %, the mean kept exact, levers against finite differences;
 loads: sign of the transfer, sum conserved, lifting clamp; trail times
 force by hand; the gravity moment zero at the centre and against a hand
 calculation at lock, and against a brute-force rotation of the wheel
-disc; the first-order limit against Gillespie's form.
+disc whose heading is solved for the road-wheel angle; eqs K1-K3 against
+a root-finder; the first-order limit against Gillespie's form.
 """
 
 from dataclasses import dataclass, field, fields
@@ -261,7 +268,9 @@ def _side_constants(geometry, outboard):
     # Spin axis n = (0, 1, 0) at the centre (no static camber).
     n_sin = ex  # (e x n)_z
     n_cos = ez * ey  # e_z (e . n)
-    return a_const, b_const - radius, n_sin, n_cos, radius
+    # and for the heading of the wheel (eqs K1-K3): e_x e_y, e_y^2, e_z
+    return (a_const, b_const - radius, n_sin, n_cos, radius, ex * ey,
+            ey * ey, ez)
 
 
 def _check_side(side):
@@ -378,11 +387,35 @@ def wheel_loads(axle_load: float, lateral_acceleration: float,
     if not is_finite_number(lateral_acceleration):
         raise ValueError(f'lateral_acceleration must be finite, got '
                          f'{lateral_acceleration!r}')
-    half = 0.5 * axle_load
     mass = axle_load / (GRAVITY * geometry.front_weight_fraction)
-    transfer = (geometry.front_roll_stiffness_share * mass
-                * lateral_acceleration * geometry.cg_height
-                / geometry.track_width)
+    return split_axle_load(axle_load, geometry.front_roll_stiffness_share
+                           * mass * lateral_acceleration
+                           * geometry.cg_height / geometry.track_width)
+
+
+def split_axle_load(axle_load: float, transfer: float) -> tuple:
+    """
+    Return (left, right) loads [N]: half the axle load -+ the transfer.
+
+    The one rule of the lifting wheel, for the steered axle
+    (``wheel_loads``) and the vehicle model's two axles
+    (VehicleParameters.wheel_loads): past half the axle load the inner
+    wheel carries 0 N and the outer the whole axle.
+
+    Parameters
+    ----------
+    axle_load : float
+        Both wheels [N], >= 0.
+    transfer : float
+        The load moved to the right wheel [N] (a left turn's).
+
+    Returns
+    -------
+    tuple of float
+        (left, right) [N], summing to axle_load.
+
+    """
+    half = 0.5 * axle_load
     transfer = max(-half, min(half, transfer))  # a lifted wheel carries 0
     return half - transfer, half + transfer
 
@@ -394,19 +427,20 @@ class SteeringAxisMoment(NamedTuple):
     aligning: float  # the tire's aligning moment M_z
     contact_patch: float  # the contact-patch (twist) moment
     trail: float  # -trail F_y
-    gravity_centring: float  # -F_z dH/dphi, lifting the car
+    gravity_centring: float  # -F_z dH/ddelta, lifting the car
 
 
 def gravity_centring_moment(side: str, road_wheel_angle: float,
                             vertical_load: float,
                             geometry: AxleGeometry) -> float:
     """
-    Moment about the steering axis from lifting the car [N m], -F_z dH/dphi.
+    Moment from lifting the car [N m], conjugate to the road-wheel angle.
 
-    See the module docstring for H(phi); phi is taken equal to the side's
-    road-wheel angle.  Negative for a left steer of an evenly loaded axle
-    (centring); at the centre each side carries +-F_z A, which cancels
-    between equal loads.
+    -F_z dH/ddelta: the moment about the steering axis, -F_z dH/dphi, at
+    the axis rotation phi of the side's road-wheel angle delta (eqs
+    K1-K3), times dphi/ddelta (module docstring).  Negative for a left
+    steer of an evenly loaded axle (centring); at the centre each side
+    carries +-F_z A, which cancels between equal loads.
     """
     constants = geometry._gravity_constants[_check_side(side)]
     if not (is_finite_number(road_wheel_angle) and is_finite_number(vertical_load)
@@ -418,14 +452,79 @@ def gravity_centring_moment(side: str, road_wheel_angle: float,
     return _gravity(constants, road_wheel_angle, vertical_load)
 
 
-def _gravity(constants, angle, load):
-    a_const, b_minus_r, n_sin, n_cos, radius = constants
+def _axis_rotation(constants, road_wheel_angle):
+    """
+    Return phi and dphi/ddelta for a road-wheel angle delta (eqs K1-K3).
+
+    Turning by phi about e takes the spin axis n = (0, 1, 0) to n(phi)
+    (Rodrigues); the wheel's heading, the line where its plane meets the
+    road (ISO 8855's x_W, along n x z), is at
+        K1   tan delta = (e_z sin phi - e_x e_y (1 - cos phi))
+                         / (cos phi + e_y^2 (1 - cos phi)).
+    With u = tan(phi/2) this is a quadratic in u whose root regular at
+    delta = 0 is
+        K2   u = tan delta / (e_z + sqrt(e_z^2 - tan delta (tan delta
+                  (2 e_y^2 - 1) + 2 e_x e_y))),   phi = 2 atan u,
+    and the derivative of K1 gives
+        K3   ddelta/dphi = (N' D - N D') / (N^2 + D^2),
+    N, D the numerator and denominator of K1.  To first order phi =
+    delta / e_z: 4.6 % more than delta for the defaults.
+    """
+    exy, eyy, ez = constants[5:]
+    tan_delta = math.tan(road_wheel_angle)
+    root = ez * ez - tan_delta * (tan_delta * (2.0 * eyy - 1.0)
+                                  + 2.0 * exy)
+    phi = 2.0 * math.atan(tan_delta / (ez + math.sqrt(max(root, 0.0))))
+    sin_phi, cos_phi = math.sin(phi), math.cos(phi)
+    numerator = ez * sin_phi - exy * (1.0 - cos_phi)
+    denominator = cos_phi + eyy * (1.0 - cos_phi)
+    rate = ((ez * cos_phi - exy * sin_phi) * denominator
+            + numerator * (1.0 - eyy) * sin_phi) / (
+                numerator * numerator + denominator * denominator)
+    return phi, 1.0 / rate
+
+
+def steering_axis_rotation(side: str, road_wheel_angle: float,
+                           geometry: AxleGeometry) -> tuple:
+    """
+    Return the rotation about the steering axis for a road-wheel angle.
+
+    Parameters
+    ----------
+    side : str
+        'left' or 'right'.
+    road_wheel_angle : float
+        delta [rad], the wheel's heading in the road plane, within
+        +-pi/2.
+    geometry : AxleGeometry
+        The axis (caster, kingpin inclination).
+
+    Returns
+    -------
+    tuple of float
+        (phi [rad], dphi/ddelta [-]) of eqs K1-K3 (``_axis_rotation``):
+        phi is larger than delta by about 1 / e_z.  Non-finite input
+        raises ValueError.
+
+    """
+    constants = geometry._gravity_constants[_check_side(side)]
+    if not (is_finite_number(road_wheel_angle)
+            and abs(road_wheel_angle) < 0.5 * math.pi):
+        raise ValueError('road_wheel_angle must be finite and within '
+                         f'+-pi/2 rad, got {road_wheel_angle!r}')
+    return _axis_rotation(constants, road_wheel_angle)
+
+
+def _gravity(constants, road_wheel_angle, load):
+    """-F_z dH/ddelta = -F_z dH/dphi dphi/ddelta, at phi of K2."""
+    a_const, b_minus_r, n_sin, n_cos, radius = constants[:5]
+    angle, lever = _axis_rotation(constants, road_wheel_angle)
     sin_angle, cos_angle = math.sin(angle), math.cos(angle)
     tilt = n_sin * sin_angle + n_cos * (1.0 - cos_angle)  # n_z(phi)
     tilt_rate = n_sin * cos_angle + n_cos * sin_angle  # dn_z/dphi
-    return load * (a_const * cos_angle + b_minus_r * sin_angle
-                   + radius * tilt * tilt_rate
-                   / math.sqrt(1.0 - tilt * tilt))
+    return load * lever * (a_const * cos_angle + b_minus_r * sin_angle
+                           + radius * tilt * tilt_rate
+                           / math.sqrt(1.0 - tilt * tilt))
 
 
 def steering_axis_moment(side: str, road_wheel_angle: float, *,

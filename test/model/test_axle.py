@@ -13,7 +13,7 @@ from steer_feedback.model import AxleGeometry, contact_patch, TireParameters
 from steer_feedback.model.axle import (ackermann_levers, axle_kinematics,
                                        gravity_centring_moment,
                                        road_wheel_angles, steering_axis_moment,
-                                       wheel_loads)
+                                       steering_axis_rotation, wheel_loads)
 
 DEG = math.pi / 180.0
 GEOMETRY = AxleGeometry()
@@ -190,12 +190,13 @@ def test_gravity_centring_is_zero_at_the_centre():
     right = gravity_centring_moment('right', 0.0, load, GEOMETRY)
     assert left + right == 0.0
     # Each side alone: F_z (e x W)_z = -F_z (d tan(caster) + t tan(KPI))
-    # / N with N = sqrt(1 + tan^2 caster + tan^2 KPI), a tie-rod preload.
+    # / N with N = sqrt(1 + tan^2 caster + tan^2 KPI), a tie-rod preload,
+    # about the axis; referred to the road-wheel angle by dphi/ddelta =
+    # 1 / e_z = N at the centre.
     tc, tk = math.tan(2 * DEG), math.tan(17 * DEG)
-    norm = math.sqrt(1 + tc * tc + tk * tk)
-    by_hand = -load * (0.010 * tc + GEOMETRY.trail * tk) / norm
+    by_hand = -load * (0.010 * tc + GEOMETRY.trail * tk)
     assert left == pytest.approx(by_hand, rel=1e-12)
-    assert by_hand == pytest.approx(-5.42, abs=0.01)
+    assert by_hand == pytest.approx(-5.67, abs=0.01)
     # Without caster and trail each side is zero by itself.
     plain = replace(GEOMETRY, caster_angle=0.0)
     assert gravity_centring_moment('left', 0.0, load, plain) == 0.0
@@ -207,7 +208,10 @@ def test_gravity_centring_at_lock_by_hand():
     # cambers, n_z = -s (1 - cos p), s = sin k cos k; by hand
     #   M = -F sin k (R sin k + d cos k) sin p                (the centre)
     #       + F R s^2 (1 - cos p) sin p / sqrt(1 - n_z^2)     (the camber)
-    # at p = lock = 33.16 deg: -24.846 + 3.254 = -21.59 N m.
+    # at p = lock = 33.16 deg: -24.846 + 3.254 = -21.59 N m.  The heading
+    # delta of the turned wheel: its spin axis (0, 1, 0) turns to n_x =
+    # -cos k sin p, n_y = cos p + sin^2 k (1 - cos p), tan delta = -n_x /
+    # n_y; the moment conjugate to delta is M dp/ddelta.
     g = replace(GEOMETRY, caster_angle=0.0)
     load, k, d, r, p = 1962.0, 17 * DEG, 0.010, 0.2381, LOCK
     s = math.sin(k) * math.cos(k)
@@ -216,25 +220,51 @@ def test_gravity_centring_at_lock_by_hand():
     by_hand = load * (camber - math.sin(k) * (
         r * math.sin(k) + d * math.cos(k)) * math.sin(p))
     assert by_hand == pytest.approx(-21.59, abs=0.01)
+    across = math.cos(k) * math.sin(p)
+    along = math.cos(p) + math.sin(k) ** 2 * (1 - math.cos(p))
+    delta = math.atan2(across, along)
+    rate = (math.cos(k) * math.cos(p) * along + across * math.cos(k) ** 2
+            * math.sin(p)) / (across ** 2 + along ** 2)  # ddelta/dp
+    assert delta == pytest.approx(31.57 * DEG, abs=0.01 * DEG)
+    assert by_hand / rate == pytest.approx(-22.85, abs=0.01)
     for side in ('left', 'right'):
-        assert gravity_centring_moment(side, p, load, g) == pytest.approx(
-            by_hand, rel=1e-12)
-        assert gravity_centring_moment(side, -p, load, g) == pytest.approx(
-            -by_hand, rel=1e-12)
+        assert steering_axis_rotation(side, delta, g) == pytest.approx(
+            (p, 1 / rate), rel=1e-12)
+        assert gravity_centring_moment(side, delta, load, g) == \
+            pytest.approx(by_hand / rate, rel=1e-12)
+        assert gravity_centring_moment(side, -delta, load, g) == \
+            pytest.approx(-by_hand / rate, rel=1e-12)
 
 
-def _lift_by_rotation(side, angle, g):
-    """Car height change H: the lowest rim point of the rotated disc."""
+def _axis(side, g):
     outboard = 1.0 if side == 'left' else -1.0
     e = np.array([-math.tan(g.caster_angle),
                   -outboard * math.tan(g.kingpin_inclination), 1.0])
-    e /= np.linalg.norm(e)
+    return e / np.linalg.norm(e), outboard
+
+
+def _rotation(e, angle):
+    """Rodrigues: v turned by angle about e (through the origin)."""
+    return lambda v: (v * math.cos(angle) + np.cross(e, v) * math.sin(angle)
+                      + e * (e @ v) * (1 - math.cos(angle)))
+
+
+def _turned_by(side, road_wheel_angle, g):
+    """Return the rotation about the axis whose wheel heads at the angle."""
+    e, _ = _axis(side, g)
+
+    def heading(angle):  # the wheel plane meets the road along n x z
+        n = _rotation(e, angle)(np.array([0.0, 1.0, 0.0]))
+        return math.atan2(-n[0], n[1]) - road_wheel_angle
+    return optimize.brentq(heading, -1.5, 1.5, xtol=1e-15, rtol=1e-15)
+
+
+def _lift_by_rotation(side, road_wheel_angle, g):
+    """Car height change H: the lowest rim point of the turned disc."""
+    e, outboard = _axis(side, g)
     r = g.wheel_radius
     centre = np.array([-g.trail, outboard * g.scrub_radius, r])
-
-    def rotate(v):  # Rodrigues, about e through the axis's ground point
-        return (v * math.cos(angle) + np.cross(e, v) * math.sin(angle)
-                + e * (e @ v) * (1 - math.cos(angle)))
+    rotate = _rotation(e, _turned_by(side, road_wheel_angle, g))
 
     def height(t):  # rim point at t (wheel plane x-z at the centre)
         rim = centre + r * np.array([math.cos(t), 0.0, math.sin(t)])
@@ -248,6 +278,8 @@ def _lift_by_rotation(side, angle, g):
 @pytest.mark.parametrize('side', ['left', 'right'])
 @pytest.mark.parametrize('angle', [0.0, 0.1, -0.3, LOCK, -LOCK])
 def test_gravity_centring_against_a_brute_force_disc_rotation(side, angle):
+    # -F_z dH/ddelta: the disc turned about the axis until it heads at
+    # the road-wheel angle (a root-finder), its lowest point's drop
     g = replace(GEOMETRY, caster_angle=6 * DEG, scrub_radius=-0.005,
                 mechanical_trail=0.03)  # every term switched on
     h = 1e-5
@@ -256,6 +288,44 @@ def test_gravity_centring_against_a_brute_force_disc_rotation(side, angle):
                                  2 * h)
     assert gravity_centring_moment(side, angle, 1962.0, g) == pytest.approx(
         by_rotation, rel=1e-5, abs=1e-5)
+
+
+def _lift_turned(side, rotation, g):
+    """H for a rotation about the axis itself [rad] (not a heading)."""
+    e, _ = _axis(side, g)
+    heading = _rotation(e, rotation)(np.array([0.0, 1.0, 0.0]))
+    return _lift_by_rotation(side, math.atan2(-heading[0], heading[1]), g)
+
+
+def test_gravity_centring_at_360_deg_of_hand_wheel_is_the_exact_one():
+    # Issue 19: 360 deg of hand wheel at the default ratio 15.2, both
+    # wheels at 1962 N; the gravity part at the hand wheel, sum of lever x
+    # -F_z dH/ddelta / ratio, against the brute-force disc turned until it
+    # heads at each wheel's angle.  Taking the rotation about the axis as
+    # the road-wheel angle (the model before issue 19: -F_z dH/dphi at phi
+    # = delta) gave 8.6 % less.
+    mean = 2 * math.pi / 15.2
+    angles = road_wheel_angles(mean, GEOMETRY)
+    levers = ackermann_levers(mean, GEOMETRY)
+    h, load = 1e-5, 1962.0
+    exact = old = ours = 0.0
+    for side, angle, lever in zip(('left', 'right'), angles, levers):
+        exact += lever * -load * (
+            _lift_by_rotation(side, angle + h, GEOMETRY)
+            - _lift_by_rotation(side, angle - h, GEOMETRY)) / (2 * h)
+        old += lever * -load * (_lift_turned(side, angle + h, GEOMETRY)
+                                - _lift_turned(side, angle - h, GEOMETRY)
+                                ) / (2 * h)
+        ours += lever * gravity_centring_moment(side, angle, load, GEOMETRY)
+    assert ours == pytest.approx(exact, rel=5e-3)
+    assert exact / 15.2 == pytest.approx(-2.48, abs=0.01)  # N m, hands
+    assert 1 - old / exact == pytest.approx(0.086, abs=0.002)
+    # the rotation about the axis is 4.6 % more than the heading at the
+    # centre (1 / e_z), and the heading 4.4 % less than the rotation
+    e_z = 1 / math.sqrt(1 + math.tan(2 * DEG) ** 2 + math.tan(17 * DEG) ** 2)
+    assert steering_axis_rotation('left', 0.0, GEOMETRY)[1] == \
+        pytest.approx(1 / e_z, rel=1e-12)
+    assert (1 / e_z - 1, 1 - e_z) == pytest.approx((0.046, 0.044), abs=5e-4)
 
 
 def test_gravity_centring_grows_and_centres_both_ways():
@@ -277,18 +347,22 @@ def test_first_order_terms_are_gillespies():
     g = replace(GEOMETRY, kingpin_inclination=0.0)
     left = gravity_centring_moment('left', 0.0, 1500.0, g)
     right = gravity_centring_moment('right', 0.0, 2400.0, g)
+    # (about the axis; referred to the road-wheel angle by dphi/ddelta =
+    # 1 / e_z = 1 / cos(caster) at the centre)
     assert left + right == pytest.approx(
-        (2400.0 - 1500.0) * 0.010 * math.sin(2 * DEG), rel=1e-12)
+        (2400.0 - 1500.0) * 0.010 * math.sin(2 * DEG) / math.cos(2 * DEG),
+        rel=1e-12)
     # The kingpin term's slope at the centre: -F_z sin k cos k times the
-    # wheel centre's offset d + R tan k; Gillespie writes -F_z d sin k with
-    # the ground offset d alone.
+    # wheel centre's offset d + R tan k about the axis; Gillespie writes
+    # -F_z d sin k with the ground offset d alone.  Per road-wheel angle,
+    # twice divided by e_z = cos k (phi = delta / e_z, and the lever).
     g = replace(GEOMETRY, caster_angle=0.0)
     k, h = 17 * DEG, 1e-6
     slope = (gravity_centring_moment('left', h, 1962.0, g)
              - gravity_centring_moment('left', -h, 1962.0, g)) / (2 * h)
     assert slope == pytest.approx(
-        -1962.0 * math.sin(k) * math.cos(k) * (0.010 + 0.2381 * math.tan(k)),
-        rel=1e-8)
+        -1962.0 * math.sin(k) * math.cos(k) * (0.010 + 0.2381 * math.tan(k))
+        / math.cos(k) ** 2, rel=1e-8)
 
 
 def test_bad_axis_moment_inputs_are_refused():
