@@ -146,12 +146,10 @@ class FeedbackConfig:
         r x.
     mechanical_trail : float
         The contact patch centre behind the steering axis's ground
-        point: loaded radius 0.2381 m x tan(2 deg caster)
-        (model.AxleGeometry) [m].
+        point: 0.2381 m x tan(2 deg caster) (model.AxleGeometry) [m].
     steering_system : bool
         Two front tires, the kingpin geometry and the steering system:
-        the torque is the hand-wheel torque; False: one tire's moment x
-        gain.
+        the torque is the hand-wheel torque; False: one tire's x gain.
     track_width : float
         Between the front contact-patch centres (model.AxleGeometry)
         [m].
@@ -453,7 +451,9 @@ class FeedbackConfig:
             front_axle_distance=self.front_axle_distance,
             rear_axle_distance=self.rear_axle_distance,
             front_relaxation_length=self.relaxation_length or None,
-            mirrored_pairs=True)  # a tire and its mirror on each axle
+            mirrored_pairs=True,  # a tire and its mirror; the axle's loads
+            cg_height=self.cg_height, track_width=self.track_width,
+            front_roll_stiffness_share=self.front_roll_stiffness_share)
         _check_vehicle(self, front, rear, vehicle)
         object.__setattr__(self, 'front_tire', front)
         object.__setattr__(self, 'rear_tire', rear)

@@ -27,8 +27,10 @@ this stage does, in order (docs/steering_system.md):
 2. The motion.  The vehicle's velocity (u, v, r) at the centre of mass:
    measured (odometry or twist, vehicle.slip_source as in RoadWheel) or
    from the single-track model on the mean angle and the wheel speed.
-3. The loads.  Static half of 2 x tire.vertical_load each, plus the
-   steady lateral load transfer of a_y = u r (model.axle.wheel_loads).
+3. The loads.  The vehicle's (VehicleParameters.wheel_loads): the
+   static half of its front axle load each, plus the steady lateral load
+   transfer of a_y = u r, the same loads the single-track model's tires
+   carry (one set of loads for the motion and the steering).
 4. Each tire's slip.  The velocity of its own wheel centre, at x = a and
    y = +-track/2 (eqs S1-S2 of model/slip.py, with r x the lever arm),
    along and across its own road-wheel angle, and the exact step of the
@@ -65,8 +67,7 @@ from steer_feedback.feedback.road_wheel import (configure_vehicle,
                                                 taken_over_state)
 from steer_feedback.feedback.tire_files import road_tires
 from steer_feedback.model import SteeringSystem, VehicleModel
-from steer_feedback.model.axle import (axle_kinematics, steering_axis_moment,
-                                       wheel_loads)
+from steer_feedback.model.axle import axle_kinematics, steering_axis_moment
 from steer_feedback.model.combined import combined_limit_scale
 from steer_feedback.model.contact_patch import friction_moment_limit
 from steer_feedback.model.mf_equations import low_speed_scale
@@ -224,8 +225,10 @@ class FrontAxle:
         """Take new settings or contact-patch tire; the state carries over."""
         front = road_tires(config, tire.friction_coefficient)[0]
         load, pressure = tire.vertical_load, tire.pressure
-        self._geometry = replace(config.axle_geometry,
-                                 static_front_axle_load=2.0 * load)
+        self._geometry = replace(
+            config.axle_geometry,
+            static_front_axle_load=config.vehicle.front_axle_load)
+        self._wheel_loads = config.vehicle.wheel_loads
         self.system.set_parameters(config.steering)
         self.system.set_geometry(self._geometry)
         self._forces = _LoadGrid(front, pressure, load)
@@ -253,7 +256,7 @@ class FrontAxle:
 
     @property
     def geometry(self):
-        """Return the AxleGeometry in use (its static load the tire's)."""
+        """Return the AxleGeometry in use (its static load the vehicle's)."""
         return self._geometry
 
     def reset(self):
@@ -322,8 +325,7 @@ class FrontAxle:
                                              self._geometry)
         self._angles, self._levers = angles, levers
         longitudinal, _, yaw_rate = self._motion
-        loads = wheel_loads(self._geometry.static_front_axle_load,
-                            longitudinal * yaw_rate, self._geometry)
+        loads = self._wheel_loads(longitudinal * yaw_rate)[0]
         self._loads = loads
         forces = [(0.0, 0.0), (0.0, 0.0)]
         slip_angles = [math.atan(s) for s in self._slips]

@@ -80,18 +80,34 @@ REPORTED_SLIP_SOURCES = ('none', 'odometry', 'model')
 STEER_ANGLE_LIMIT = 1.5
 
 
+_GRID_SHARE = 0.01  # a load grid's spacing, a share of the static load
+
+
 class VehicleTire:
-    """A Magic Formula tire as VehicleModel calls it, at the stage's speed."""
+    """
+    A Magic Formula tire as VehicleModel calls it, at the stage's speed.
+
+    At the static load (static_load [N]) its evaluator; at any other (the
+    load transfer's), linear between evaluators on a grid of 1 % of the
+    static load (the Magic Formula is smooth in F_z; the grid's error is
+    below 1e-4 of the force, test/feedback/test_front_axle.py), because
+    building an evaluator costs as much as several of its calls.
+    """
 
     __slots__ = ('unloaded_radius', 'offset_scale', '_tire', '_vxlow',
-                 '_load', '_evaluator')
+                 '_load', '_evaluator', '_step', '_grid')
 
-    def __init__(self, tire):
+    def __init__(self, tire, static_load=None):
         self._tire = tire
         self._vxlow = tire.vxlow
         self.unloaded_radius = tire.unloaded_radius
         self.offset_scale = 1.0  # low_speed_scale at the wheel speed
-        self._load = self._evaluator = None
+        self._load = self._evaluator = self._step = None
+        self._grid = {}
+        if static_load:
+            self._load = static_load
+            self._evaluator = tire.at_load(float(static_load))
+            self._step = _GRID_SHARE * static_load
 
     def roll_at(self, speed):
         """Take the wheel speed [m/s]; return whether the forces change."""
@@ -102,9 +118,31 @@ class VehicleTire:
 
     def side_slip(self, slip_angle, vertical_load):
         if vertical_load != self._load:
+            if self._step is not None:
+                return self._on_grid(slip_angle, vertical_load)
             self._evaluator = self._tire.at_load(float(vertical_load))
             self._load = vertical_load
         return self._evaluator.forces(slip_angle, self.offset_scale)
+
+    def _on_grid(self, slip_angle, vertical_load):
+        """(F_y, M_z) between the grid's evaluators at a load [N] >= 0."""
+        position = vertical_load / self._step
+        index = int(position)
+        weight = position - index
+        grid, scale = self._grid, self.offset_scale
+        low = grid.get(index)
+        if low is None:
+            low = grid[index] = self._tire.at_load(index * self._step)
+        force, moment = low.forces(slip_angle, scale)
+        if weight:
+            high = grid.get(index + 1)
+            if high is None:
+                high = grid[index + 1] = self._tire.at_load(
+                    (index + 1) * self._step)
+            force_up, moment_up = high.forces(slip_angle, scale)
+            force += weight * (force_up - force)
+            moment += weight * (moment_up - moment)
+        return force, moment
 
     def cornering_stiffness(self, vertical_load):
         return self._tire.cornering_stiffness(vertical_load)
@@ -135,7 +173,8 @@ def configure_vehicle(vehicle, config, tire):
     """
     load, pressure = tire.vertical_load, tire.pressure
     front, rear = road_tires(config, tire.friction_coefficient)
-    tires = VehicleTire(front), VehicleTire(rear)
+    tires = (VehicleTire(front, 0.5 * config.vehicle.front_axle_load),
+             VehicleTire(rear, 0.5 * config.vehicle.rear_axle_load))
     if vehicle is None:
         vehicle = VehicleModel(*tires, config.vehicle)
     else:

@@ -31,7 +31,8 @@ steering_system  from the steering axes through the gear to the hand wheel
 slip             the steered wheel's velocity, slip angle and transient slip
 phi              phi1 of a matrix, for the vehicle's exponential step
 vehicle          single-track vehicle: the front slip without odometry
-vehicle_parameters  its parameters (the default small car)
+vehicle_parameters  its parameters (the default small car, its wheel loads)
+vehicle_axles    its axles: tire pairs at their loads, the step's secants
 combined         combined friction: the side force's share shrinks M_f,lim
 
 The library's API is importable from here, as ``steer_feedback.model.X``:

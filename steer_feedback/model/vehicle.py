@@ -42,11 +42,15 @@ of mass), and the transient slips s_f, s_r = tan(alpha') of the front and
 rear axle (eq S4 of docs/slip_and_vehicle.md).  Inputs, held over a step:
 the road-wheel steer angle delta and the longitudinal speed V_x (the wheel
 speed; longitudinal dynamics are not modelled).  Each axle carries two
-tires at half the axle load: the axle force is twice one tire's side force
-at alpha' = atan(s) (eqs V1-V4), plus a low-speed damping of the deflection
+tires, each at its own load (eq V7: the static half plus the axle's share
+of the steady lateral load transfer of a_y = V_x r, the loads the loop's
+steered axle uses too); the axle force is the two tires' side forces at
+alpha' = atan(s) (eqs V1-V4), plus a low-speed damping of the deflection
 that stops the tires ringing against the vehicle's mass at standstill (eq
-V5).  Loads are static (no load transfer); the front side force acts at
-delta, its longitudinal component only slows the car, which V_x overrides.
+V5).  The tires' aligning moments enter the yaw balance (eq V2), faded
+in with the rolling speed and turned with its sign (eq V8).  The front
+side force acts at delta, its longitudinal component only slows the car,
+which V_x overrides.
 
 Integration
 -----------
@@ -55,28 +59,36 @@ replaced by its linearisation at the step's start, whose flow for the held
 inputs is exact (``phi_step``, [Hi]).  For a tire linear in the slip angle
 the step is therefore exact; with a Magic Formula tire the Jacobian uses
 the secant of the tire force through the last two states, an O(h) error
-that keeps the step second order.  Every mode of the linearisation decays
+that keeps the step second order.  With load transfer the loads move
+with a_y = V_x r: the secant then goes in two legs, the slips at the new
+loads (the axles at the last slips evaluated again at them), then the
+loads at the last slips.  Every mode of the linearisation decays
 as it does in the model, so no speed, step or relaxation length makes it
 oscillate or diverge (the stiff ones, |V| / sigma at speed and the tires
-against the mass at standstill, included).  Two tire evaluations per step
-(front and rear at the step's end, kept for the next).  Explicit Euler, by
+against the mass at standstill, included).  Two axle evaluations per step
+(front and rear at the step's end, kept for the next); four with load
+transfer, six when V_x changes (the loads of V_x r again).  Explicit Euler, by
 contrast, needs dt < 2 sigma / |V| (6.5 ms at 300 km/h for the shipped
 tire's 0.27 m) and grows the undamped tire-on-mass oscillation at
 standstill.  The errors against Radau are in docs/slip_and_vehicle.md.
 
 Known differences from [Pa]
 ---------------------------
-No load transfer, roll, aligning moment feedback into the yaw balance,
-or longitudinal slip; the left and right tires of an axle see the same slip.
-The low-speed damping (eq V5) is ours: critically damped at standstill for
-a vehicle with I_z = m a b, faded to zero by low_speed with the w_Vlow
-shape of eq 26 of the paper.
+No roll dynamics (the load transfer is the steady one of V_x r, not of
+the transient a_y) or longitudinal slip; the left and right tires of an
+axle see the same slip and the rear track is the front one.
+The low-speed damping (eq V5) and the fade of the aligning moments (eq
+V8) are ours: critically damped at standstill for a vehicle with I_z = m
+a b, faded to zero by low_speed with the w_Vlow shape of eq 26 of the
+paper.
 
 Validated (test/model/test_vehicle.py)
 --------------------------------------
 Steady state against the linear model's yaw-rate gain and understeer
-gradient; the step against Radau (rtol 1e-9) at 0-300 km/h and reversing,
-at 1 and 10 ms; standstill, bounds and bad input.
+gradient, with the aligning moments' understeer (Gillespie's K_at); the
+dry limit with the load transfer against a two-track balance; the step
+against Radau (rtol 1e-9) at 0-300 km/h and reversing, at 1 and 10 ms;
+standstill, bounds and bad input.
 """
 
 from bisect import bisect_left
@@ -89,6 +101,7 @@ from steer_feedback.model.jagt import low_speed_weight
 from steer_feedback.model.phi import INVERSES, phi_step, TAYLOR_LIMIT
 from steer_feedback.model.phi import TERM_NORMS
 from steer_feedback.model.slip import kinematic_slip_angle
+from steer_feedback.model.vehicle_axles import rolling_share, VehicleAxles
 # the model's parameters, in a module of their own
 from steer_feedback.model.vehicle_parameters import (axle_constants,
                                                      VehicleParameters)
@@ -201,14 +214,16 @@ class VehicleModel:
                               which='rear')
         # everything checked: commit
         self._parameters = p
-        self._mirrored = p.mirrored_pairs
         self._speed_key = None  # _speed_terms computes afresh
         self._a, self._b = p.front_axle_distance, p.rear_axle_distance
         self._mass, self._yaw_inertia = p.mass, p.yaw_inertia
-        # each step calls these four times
-        self._front_side_slip = front_tire.side_slip
-        self._rear_side_slip = rear_tire.side_slip
-        self._front_load, self._rear_load = front_load, rear_load
+        self._axles = VehicleAxles(
+            (front_tire.side_slip, rear_tire.side_slip),
+            (front_load, rear_load),
+            p.wheel_loads if p.cg_height > 0.0 else None, p.mirrored_pairs,
+            (self._a, self._b, front[1], rear[1]))
+        self._transfer = p.cg_height > 0.0
+        self._front_load = front_load
         (self._sigma_front, self._stiffness_front,
          self._damping_front) = front
         (self._sigma_rear, self._stiffness_rear, self._damping_rear) = rear
@@ -217,8 +232,11 @@ class VehicleModel:
         front_slip = max(-self._slip_limit, min(self._slip_limit, front_slip))
         rear_slip = max(-self._slip_limit, min(self._slip_limit, rear_slip))
         self._state = (lateral_speed, yaw_rate, front_slip, rear_slip)
-        self._tires = self._evaluate_tires(front_slip, rear_slip)
-        self._previous = None  # (s_f, Fy_f, s_r, Fy_r) of the step before
+        self._tires = self._axles.evaluate((front_slip, rear_slip), yaw_rate,
+                                           self._inputs[1])[0]
+        # (s_f, s_r, V_x r, tires) of the step before and the tires at
+        # its slips with this step's loads: the secants of J
+        self._previous = None
         self._outputs = self._report(*self._inputs)
 
     @property
@@ -280,7 +298,8 @@ class VehicleModel:
         self._state = (lateral_speed, yaw_rate,
                        max(-limit, min(limit, front_slip)),
                        max(-limit, min(limit, rear_slip)))
-        self._tires = self._evaluate_tires(*self._state[2:])
+        self._tires = self._axles.evaluate(self._state[2:], self._state[1],
+                                           self._inputs[1])[0]
         self._previous = None  # no secant across the jump
         self._outputs = self._report(*self._inputs)
 
@@ -295,28 +314,9 @@ class VehicleModel:
         """
         self._state = (0.0, 0.0, 0.0, 0.0)
         self._inputs = (0.0, 0.0)
-        self._tires = self._evaluate_tires(0.0, 0.0)
+        self._tires = self._axles.evaluate((0.0, 0.0), 0.0, 0.0)[0]
         self._previous = None
         self._outputs = self._report(0.0, 0.0)
-
-    def _evaluate_tires(self, front_slip, rear_slip):
-        """
-        One front and one rear tire at alpha' = atan(s): (Fy, Mz, Fy).
-
-        With mirrored_pairs, the mean of the tire and its mirror image
-        (eq V4): (F(alpha) - F(-alpha)) / 2, and the same for Mz.
-        """
-        front_angle, rear_angle = math.atan(front_slip), math.atan(rear_slip)
-        front, rear = self._front_side_slip, self._rear_side_slip
-        front_load, rear_load = self._front_load, self._rear_load
-        front_force, front_moment = front(front_angle, front_load)
-        rear_force = rear(rear_angle, rear_load)[0]
-        if self._mirrored:
-            mirror_force, mirror_moment = front(-front_angle, front_load)
-            front_force = 0.5 * (front_force - mirror_force)
-            front_moment = 0.5 * (front_moment - mirror_moment)
-            rear_force = 0.5 * (rear_force - rear(-rear_angle, rear_load)[0])
-        return float(front_force), float(front_moment), float(rear_force)
 
     def _derivative(self, state, tires, cos_steer, sin_steer, speed):
         """
@@ -337,12 +337,14 @@ class VehicleModel:
         rear_rate = (lateral_speed - b * yaw_rate
                      - abs(speed) * rear_slip) / self._sigma_rear
         # eqs V3 and V5: two tires per axle, damping of the deflection rate
-        front_force = 2.0 * tires[0] - damp_front * front_rate
-        rear_force = 2.0 * tires[2] - damp_rear * rear_rate
+        front_force = tires[0] - damp_front * front_rate
+        rear_force = tires[2] - damp_rear * rear_rate
         side = front_force * cos_steer
-        # eqs V1-V2
+        # eqs V1-V2, V8
         return ((side + rear_force) / self._mass - speed * yaw_rate,
-                (a * side - b * rear_force) / self._yaw_inertia,
+                (a * side - b * rear_force + rolling_share(
+                    speed, self._parameters.low_speed)
+                 * (tires[1] + tires[3])) / self._yaw_inertia,
                 front_rate, rear_rate, front_force, rear_force, along, across)
 
     def _damping(self, speed):
@@ -350,28 +352,6 @@ class VehicleModel:
         weight = low_speed_weight(speed, self._parameters.low_speed)
         return (self._damping_front * weight * self._sigma_front,
                 self._damping_rear * weight * self._sigma_rear)
-
-    def _tire_slopes(self, front_slip, rear_slip):
-        """
-        Slope dF/ds of each axle's tire force, front and rear.
-
-        The secant through the last two evaluated states, else the linear
-        tire's C / (1 + s^2).  A secant between the states of two steps is the slope half a step
-        back: an O(h) error in J, which keeps the step second order.
-        """
-        tires, previous = self._tires, self._previous
-        slope_f = self._stiffness_front / (1.0 + front_slip * front_slip)
-        slope_r = self._stiffness_rear / (1.0 + rear_slip * rear_slip)
-        if previous is not None:
-            # rounding in the difference of two forces of ~1e3 N is ~1e-13
-            # N: past ds = 1e-12 a secant is good to better than 1 N/rad
-            change = front_slip - previous[0]
-            if abs(change) > 1e-12:
-                slope_f = 2.0 * (tires[0] - previous[1]) / change
-            change = rear_slip - previous[2]
-            if abs(change) > 1e-12:
-                slope_r = 2.0 * (tires[2] - previous[3]) / change
-        return slope_f, slope_r
 
     def _speed_terms(self, speed):
         """
@@ -387,7 +367,8 @@ class VehicleModel:
             self._speed_key = speed
             self._speed_values = (damp_f, damp_r, -damp_r * ss,
                                   -damp_r / sigma_r, damp_r * b / sigma_r,
-                                  ss)
+                                  ss, rolling_share(
+                                      speed, self._parameters.low_speed))
         return self._speed_values
 
     def _advance(self, cos_steer, sin_steer, speed, h):
@@ -395,14 +376,15 @@ class VehicleModel:
         One exponential Rosenbrock-Euler step [HO] of length h (eq V6).
 
         x + h phi1(h J) f(x): exact for a linear tire with the inputs held;
-        J is exact but for the tire slope (``_tire_slopes``).  f(x) uses
+        J is exact but for the tires' slopes (VehicleAxles.slopes).  f(x) uses
         the tire forces kept from the last evaluation.  h J is built here
         entry by entry: its rows for the slips (eq S4) are half zeros, and
         the rear axle's entries are kept per speed (``_speed_terms``).
         """
         a, b = self._a, self._b
         sigma_f, sigma_r = self._sigma_front, self._sigma_rear
-        damp_f, damp_r, damp_r_ss, drv, drr, ss = self._speed_terms(speed)
+        damp_f, damp_r, damp_r_ss, drv, drr, ss, rolling = \
+            self._speed_terms(speed)
         # The slips are scaled by 4 in h f and h J (s' = 4 s; h J' = D^-1 h
         # J D, D = diag(1, 1, 1/4, 1/4)): exact in binary, and it shrinks
         # the 1-norm that picks the series' terms (13 -> 11 at 20 m/s, 12
@@ -418,12 +400,13 @@ class VehicleModel:
         front_rate = (across - abs(along) * front_slip) / sigma_f
         rear_rate = (lateral_speed - b * yaw_rate
                      - abs(speed) * rear_slip) / sigma_r
-        # eqs V3, V5, V1-V2: the rate f(x), times h
-        front_force = 2.0 * tires[0] - damp_f * front_rate
-        rear_force = 2.0 * tires[2] - damp_r * rear_rate
+        # eqs V3, V5, V1-V2, V8: the rate f(x), times h
+        front_force = tires[0] - damp_f * front_rate
+        rear_force = tires[2] - damp_r * rear_rate
         side = front_force * cos_steer
         v0 = (side + rear_force) * hm - hv * yaw_rate
-        v1 = (a * side - b * rear_force) * hi
+        v1 = (a * side - b * rear_force
+              + rolling * (tires[1] + tires[3])) * hi
         v2, v3 = h * front_rate * 4.0, h * rear_rate * 4.0
         # h J: rows for ds_f/dt and ds_r/dt (eq S4)
         g = (cos_steer - math.copysign(sin_steer, along) * front_slip
@@ -431,15 +414,18 @@ class VehicleModel:
         ff = -abs(along) / sigma_f  # d(ds_f/dt)/ds_f
         hg, hff = h * g * 4.0, h * ff
         # and for v_y and r, with the axle forces' slopes (eqs V3, V5)
-        slope_f, slope_r = self._tire_slopes(front_slip, rear_slip)
+        (slope_f, moment_f, slope_r, moment_r), by_yaw = self._axles.slopes(
+            tires, self._previous, self._state, speed, (cos_steer, rolling))
         slope_f -= damp_f * ff  # dF_f/ds_f
         slope_r += damp_r_ss
         dfv = -damp_f * g * cos_steer  # cos(delta) dF_f/dv_y
         side_f = cos_steer * slope_f
-        j00, j01 = (dfv + drv) * hm, (a * dfv + drr) * hm - hv
+        j00, j10 = (dfv + drv) * hm, (a * dfv - b * drv) * hi
+        j01 = (a * dfv + drr + by_yaw[0]) * hm - hv  # by_yaw: eq V7's loads
         j02, j03 = side_f * hm * 0.25, slope_r * hm * 0.25
-        j10, j11 = (a * dfv - b * drv) * hi, (a * a * dfv - b * drr) * hi
-        j12, j13 = a * side_f * hi * 0.25, -b * slope_r * hi * 0.25
+        j11 = (a * a * dfv - b * drr + by_yaw[1]) * hi
+        j12 = (a * side_f + rolling * moment_f) * hi * 0.25
+        j13 = (rolling * moment_r - b * slope_r) * hi * 0.25
         norm = max(abs(j00) + abs(j10) + abs(hg) + abs(hrv),
                    abs(j01) + abs(j11) + abs(a * hg) + abs(hrr),
                    abs(j02) + abs(j12) + abs(hff),
@@ -461,8 +447,7 @@ class VehicleModel:
                 ((j00, j01, j02, j03), (j10, j11, j12, j13), (hg, a, hff),
                  (hrv, hrr, hss)), (v0, v1, v2, v3), norm)
         limit = self._slip_limit
-        front_slip += 0.25 * w2  # back from s'
-        rear_slip += 0.25 * w3
+        front_slip, rear_slip = front_slip + 0.25 * w2, rear_slip + 0.25 * w3  # s'
         return (lateral_speed + w0, yaw_rate + w1,
                 max(-limit, min(limit, front_slip)),  # eq S5
                 max(-limit, min(limit, rear_slip)))
@@ -480,9 +465,19 @@ class VehicleModel:
             front_kinematic_slip_angle=kinematic_slip_angle(along, across),
             rear_slip_angle=math.atan(rear_slip),
             front_lateral_force=0.5 * front_force,
-            front_aligning_moment=self._tires[1],
+            front_aligning_moment=0.5 * self._tires[1],
             rear_lateral_force=0.5 * rear_force,
             front_vertical_load=self._front_load)
+
+    def _new_speed(self, speed):
+        """Re-evaluate the tires at the loads of a_y = V_x r of a new V_x."""
+        previous = self._previous
+        lateral_speed, yaw_rate, front_slip, rear_slip = self._state
+        self._tires, cross = self._axles.evaluate(
+            (front_slip, rear_slip), yaw_rate, speed,
+            cross=None if previous is None else previous[:2])
+        if previous is not None:
+            self._previous = previous[:4] + (cross,)
 
     def rate(self, state, steer_angle: float,
              longitudinal_speed: float) -> tuple:
@@ -507,7 +502,8 @@ class VehicleModel:
         """
         state = tuple(float(x) for x in state)
         return self._derivative(
-            state, self._evaluate_tires(state[2], state[3]),
+            state, self._axles.evaluate(state[2:], state[1],
+                                        longitudinal_speed)[0],
             math.cos(steer_angle), math.sin(steer_angle),
             longitudinal_speed)[:4]
 
@@ -555,16 +551,23 @@ class VehicleModel:
                  self._previous)
         try:
             if dt > 0.0:
+                if longitudinal_speed != self._inputs[1] and self._transfer:
+                    self._new_speed(longitudinal_speed)
                 h = dt / substeps
                 cos_steer = math.cos(steer_angle)
                 sin_steer = math.sin(steer_angle)
                 for _ in range(substeps):
                     state = self._advance(cos_steer, sin_steer,
                                           longitudinal_speed, h)
-                    old, tires = self._state, self._tires
-                    self._previous = (old[2], tires[0], old[3], tires[2])
+                    old = self._state
                     self._state = state
-                    self._tires = self._evaluate_tires(state[2], state[3])
+                    tires, cross = self._axles.evaluate(
+                        state[2:], state[1], longitudinal_speed,
+                        cross=old[2:])
+                    self._previous = (old[2], old[3],
+                                      longitudinal_speed * old[1],
+                                      self._tires, cross)
+                    self._tires = tires
             self._inputs = (steer_angle, longitudinal_speed)
             if report:
                 self._outputs = self._report(steer_angle, longitudinal_speed)

@@ -25,6 +25,9 @@ Sources
 -------
 [OP] commaai/openpilot, selfdrive/car/interfaces.py: yaw inertia scaled
      from a Civic's (2500 kg m^2 at 1462 kg, 2.70 m) by m L^2.
+[G]  T. D. Gillespie, "Fundamentals of Vehicle Dynamics", SAE, 1992:
+     the steady lateral load transfer, m a_y h / t with the roll centres
+     at the ground, shared between the axles by roll stiffness.
 The default car: the docstring of VehicleParameters and
 docs/slip_and_vehicle.md.
 """
@@ -33,6 +36,7 @@ from dataclasses import dataclass
 import math
 from math import pi
 
+from steer_feedback.model.axle import AxleGeometry, split_axle_load
 from steer_feedback.model.contact_patch import GRAVITY
 from steer_feedback.model.quantities import is_finite_number
 from steer_feedback.model.slip import check_positive, DEFAULT_SLIP_ANGLE_LIMIT
@@ -76,6 +80,14 @@ class VehicleParameters:
         it (a left tire, say, offsets and all); True: a tire and its mirror
         image (MF-Tyre's TYRESIDE mirroring), which cancels the file's
         ply-steer and conicity offsets, at twice the tire evaluations.
+    cg_height : float
+        h [m] of the lateral load transfer (``wheel_loads``); 0: none,
+        every tire at its static load.  0.50 m: AxleGeometry's.
+    track_width : float
+        t [m], of both axles.  1.42 m: AxleGeometry's.
+    front_roll_stiffness_share : float
+        chi_f [-], the front axle's share of the load transfer (the rear
+        takes the rest).  0.6: AxleGeometry's.
 
     """
 
@@ -89,14 +101,26 @@ class VehicleParameters:
     low_speed_damping_ratio: float = 1.0
     low_speed: float = 2.5
     mirrored_pairs: bool = False
+    cg_height: float = AxleGeometry.cg_height
+    track_width: float = AxleGeometry.track_width
+    front_roll_stiffness_share: float = (
+        AxleGeometry.front_roll_stiffness_share)
 
     def __post_init__(self):
         if not isinstance(self.mirrored_pairs, bool):
             raise ValueError(f'mirrored_pairs must be a bool, got '
                              f'{self.mirrored_pairs!r}')
         for name in ('mass', 'yaw_inertia', 'front_axle_distance',
-                     'rear_axle_distance', 'slip_angle_limit', 'low_speed'):
+                     'rear_axle_distance', 'slip_angle_limit', 'low_speed',
+                     'track_width'):
             check_positive(name, getattr(self, name))
+        for name, top in (('cg_height', math.inf),
+                          ('front_roll_stiffness_share', 1.0)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not is_finite_number(value) \
+                    or not 0.0 <= value <= top:
+                raise ValueError(f'{name} must be finite and within [0, '
+                                 f'{top}], got {value!r}')
         for name in ('front_relaxation_length', 'rear_relaxation_length'):
             if getattr(self, name) is not None:
                 check_positive(name, getattr(self, name))
@@ -125,6 +149,38 @@ class VehicleParameters:
         """Rear axle load at rest, m g a / L [N] (two tires)."""
         return (self.mass * GRAVITY * self.front_axle_distance
                 / self.wheelbase)
+
+    def wheel_loads(self, lateral_acceleration: float) -> tuple:
+        """
+        Return the four wheel loads in a steady turn (eq V7).
+
+        The static axle loads, each split between its wheels by that
+        axle's share of the lateral load transfer [G], roll centres at
+        the ground:
+            dF_f = chi_f m a_y h / t,   dF_r = (1 - chi_f) m a_y h / t;
+        a left turn (a_y > 0) loads the right wheels, and a wheel past
+        lifting carries 0 N (axle.split_axle_load).  For the steered axle
+        these are axle.wheel_loads of an AxleGeometry with the same h, t,
+        chi_f and weight split.
+
+        Parameters
+        ----------
+        lateral_acceleration : float
+            a_y [m/s^2], positive to the left; the vehicle model and the
+            loop's axle take V_x r.
+
+        Returns
+        -------
+        tuple
+            ((front left, front right), (rear left, rear right)) [N].
+
+        """
+        transfer = (self.mass * lateral_acceleration * self.cg_height
+                    / self.track_width)
+        share = self.front_roll_stiffness_share
+        return (split_axle_load(self.front_axle_load, share * transfer),
+                split_axle_load(self.rear_axle_load,
+                                (1.0 - share) * transfer))
 
 
 def axle_constants(tire, load, relaxation_length, *, axle_mass,

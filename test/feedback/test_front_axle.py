@@ -99,15 +99,55 @@ def test_at_speed_a_held_steer_centres_with_the_aligning_moment_and_trail():
     assert last.torque < -0.5  # centring: against the left steer
     assert parts.tires < 0.0 and parts.trail < 0.0
     assert last.left.side_force > 0.0 and last.right.side_force > 0.0
-    # a left turn loads the right wheel: wheel_loads with a_y = u r
+    # a left turn loads the right wheel: wheel_loads with a_y = u r, at
+    # the vehicle's front axle load (m g b / L = 2 x 1962 N)
     motion = loop.axle._motion
-    loads = wheel_loads(2 * 1962.0, motion[0] * motion[2],
-                        loop.axle.geometry)
+    static = loop.config.vehicle.front_axle_load
+    assert static == pytest.approx(2 * 1962.0, abs=0.1)
+    loads = wheel_loads(static, motion[0] * motion[2], loop.axle.geometry)
     assert (last.left.vertical_load, last.right.vertical_load) == \
         pytest.approx(loads, rel=1e-12)
     assert last.right.vertical_load > last.left.vertical_load
-    assert sum(loads) == pytest.approx(2 * 1962.0, rel=1e-12)
+    assert sum(loads) == pytest.approx(static, rel=1e-12)
     assert last.slip_source == 'model'
+
+
+def test_the_motion_and_the_axle_share_one_set_of_loads_at_0_3_g():
+    # Issue 19: the single-track motion's tires and the steered axle's
+    # carry the same loads, so in a steady 0.3 g turn the axle's two front
+    # tires give the force the motion needs.  The need, from the steady
+    # balance of forces and of yaw moments with the aligning moments
+    # (Pacejka ch. 1, I_z dr/dt = a F_f cos delta - b F_r + sum M_z = 0):
+    #   F_f cos delta = (m a_y b - M_zf - M_zr) / L,
+    # M_zr of the rear pair at its loads (Gillespie's transfer, by hand).
+    loop = FeedbackLoop(config=free())
+    steer, speed = 0.0299, 60 / 3.6
+    results = run(loop, 6.0, speed=speed, angle=steer)
+    last, vehicle = results[-1], loop.axle.vehicle
+    out, yaw_rate = vehicle.outputs, vehicle.state[1]
+    lateral = out.lateral_acceleration
+    assert 0.29 < lateral / 9.80665 < 0.31
+    assert lateral == pytest.approx(speed * yaw_rate, rel=1e-6)  # steady
+    mass, a, b = 685.0, 1.0235, 1.4365
+    transfer = mass * speed * yaw_rate * 0.50 / 1.42
+    front = (mass * 9.81 * b / (a + b) / 2 - 0.6 * transfer,
+             mass * 9.81 * b / (a + b) / 2 + 0.6 * transfer)
+    assert (last.left.vertical_load, last.right.vertical_load) == \
+        pytest.approx(front, rel=1e-9)
+    assert loop.config.vehicle.wheel_loads(lateral)[0] == pytest.approx(
+        front, rel=1e-6)
+    tire, rear_load = loop.config.rear_tire, mass * 9.81 * a / (a + b) / 2
+    alpha = out.rear_slip_angle
+    rear_moment = (tire.side_slip(alpha, rear_load - 0.4 * transfer)[1]
+                   - tire.side_slip(-alpha, rear_load + 0.4 * transfer)[1])
+    moments = last.left.aligning_moment + last.right.aligning_moment
+    need = (mass * lateral * b - moments - rear_moment) / (a + b)
+    axle = (last.left.side_force * math.cos(last.left.road_wheel_angle)
+            + last.right.side_force * math.cos(last.right.road_wheel_angle))
+    assert axle == pytest.approx(need, rel=5e-3)
+    # with the static loads (the motion's before issue 19) it fell 2.4 %
+    # short of m a_y b / L; the aligning moments ask 1.2 % more than that
+    assert need > 1.005 * mass * lateral * b / (a + b)
 
 
 def test_the_load_grid_matches_the_magic_formula_at_the_load():
@@ -259,7 +299,8 @@ def test_a_wheel_lifted_in_a_hard_turn_keeps_the_loop_running():
     results = run(loop, 0.6, rate=5 * DEG, speed=300 / 3.6)
     lifted = [r for r in results if r.left.vertical_load == 0.0]
     assert lifted, min(r.left.vertical_load for r in results)
-    assert lifted[-1].right.vertical_load == pytest.approx(2 * 1962.0)
+    assert lifted[-1].right.vertical_load == pytest.approx(
+        loop.config.vehicle.front_axle_load)  # m g b / L = 2 x 1962 N
     assert loop.axle.limit_scales[0] == 0.0
     assert loop.model.effective_moment_limit == 0.0
     assert all(math.isfinite(r.torque) for r in results)

@@ -14,6 +14,7 @@ import pytest
 from scipy import integrate
 from steer_feedback.feedback import FeedbackConfig, FeedbackLoop
 from steer_feedback.feedback.inputs import ODOMETRY
+from steer_feedback.feedback.road_wheel import VehicleTire
 from steer_feedback.feedback.tire_files import road_tires
 from steer_feedback.model import (moment_rate, SteeringMomentModel,
                                   TireParameters, TwistParameters)
@@ -395,3 +396,18 @@ def test_invariants_hold_with_the_tire_at_speed(events):
         max_substeps=20, steering_system=False))
     drive(loop, events, at_speed_invariants)
     assert loop.road_wheel.failed_steps == 0
+
+
+def test_the_vehicle_tire_is_the_magic_formula_at_any_load():
+    # The vehicle model's tires at the load transfer's loads: linear on a
+    # grid of 1 % of the static load, exact at the static load.
+    tire = FeedbackConfig().front_tire
+    vehicle_tire = VehicleTire(tire, 1962.0)
+    for load in (0.0, 13.7, 955.5, 1962.0, 2400.3, 3900.0):
+        for alpha in (-0.2, -0.02, 0.0, 0.01, 0.1):
+            exact = tire.at_load(load)(alpha, 1.0)
+            force, moment = vehicle_tire.side_slip(alpha, load)
+            assert force == pytest.approx(exact[0], rel=1e-4, abs=0.05)
+            assert moment == pytest.approx(exact[1], rel=1e-3, abs=0.005)
+    assert vehicle_tire.side_slip(0.05, 1962.0) == tire.at_load(1962.0)(
+        0.05, 1.0)

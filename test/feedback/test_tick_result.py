@@ -88,7 +88,7 @@ def _check_tires(loop, result, angle):
         assert report.vertical_load >= 0.0
     # the lateral load transfer moves load from one tire to the other
     assert result.left.vertical_load + result.right.vertical_load == \
-        pytest.approx(2.0 * loop.model.tire.vertical_load, rel=REL)
+        pytest.approx(loop.config.vehicle.front_axle_load, rel=REL)
     # the inner wheel (the left one, steering left) is steered more
     assert (abs(result.left.road_wheel_angle)
             > abs(result.right.road_wheel_angle)) == (angle > 0.0)

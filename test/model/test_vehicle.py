@@ -39,23 +39,48 @@ def test_defaults_are_a_small_car_on_table_one_front_tires():
     assert model.front_relaxation_length == 0.25  # the tire's own
 
 
-def _understeer_gradient(tire):
-    """K = F_zf / C_f - F_zr / C_r [rad per g] with axle stiffnesses."""
+def _understeer_gradient(tire, trail=0.0):
+    """
+    K [rad per g] of the linear single-track model with axle stiffnesses.
+
+    Without aligning moments K = F_zf / C_f - F_zr / C_r (Pacejka ch. 1).
+    With M_z = -t F_y on both axles the yaw balance a F_f - b F_r + M_zf
+    + M_zr = 0 moves the axle forces to F_f = m a_y (b + t) / L, F_r = m
+    a_y (a - t) / L, and delta - L r / V = F_f / C_f - F_r / C_r gives
+        K = K_0 + m g t (1 / C_f + 1 / C_r) / L,
+    the aligning-torque term of the understeer gradient in Gillespie's
+    "Fundamentals of Vehicle Dynamics" (ch. 6, steady-state cornering: W p
+    (C_f + C_r) / (L C_f C_r) for a pneumatic trail p).
+    """
     front = -2.0 * tire.cornering_stiffness(PARAMS.front_axle_load / 2.0)
     rear = -2.0 * tire.cornering_stiffness(PARAMS.rear_axle_load / 2.0)
-    return PARAMS.front_axle_load / front - PARAMS.rear_axle_load / rear
+    return (PARAMS.front_axle_load / front - PARAMS.rear_axle_load / rear
+            + PARAMS.mass * GRAVITY * trail * (1.0 / front + 1.0 / rear)
+            / PARAMS.wheelbase)
+
+
+def _rolling_share(speed):
+    """sign(V) (1 - w(V)), w = (1 + cos(pi V / V_low)) / 2 below V_low."""
+    low = PARAMS.low_speed
+    weight = 0.5 * (1.0 + math.cos(math.pi * speed / low)) if abs(
+        speed) < low else 0.0
+    return math.copysign(1.0 - weight, speed)
 
 
 @pytest.mark.parametrize('speed_kmh', [5, 30, 60, 100, 150, -10, -30, -60])
 def test_steady_state_is_the_linear_bicycle_model(speed_kmh):
     # Yaw-rate gain r / delta = V / (L + K V |V| / g) and understeer
-    # gradient K (Pacejka ch. 1), with a tire linear in the slip angle; a
-    # fixed point of the exponential step is exactly a zero of the rate.
+    # gradient K (Pacejka ch. 1), with a tire linear in the slip angle and
+    # its aligning moment -t F_y in the yaw balance (eq V2): reversing, the
+    # trail is ahead (-t), and below low_speed it fades in (eq V8).  No
+    # load transfer (cg_height 0), as the linear model has none; a fixed
+    # point of the exponential step is exactly a zero of the rate.
     tire = SimpleTire(linear=True)
-    model = VehicleModel(tire)
+    model = VehicleModel(tire, parameters=VehicleParameters(cg_height=0.0))
     speed, steer = speed_kmh * KMH, 1e-3
-    gradient = _understeer_gradient(tire)
-    assert gradient > 0.0  # load-degressive stiffness: understeer
+    gradient = _understeer_gradient(
+        tire, tire.trail * _rolling_share(speed))
+    assert _understeer_gradient(tire) > 0.0  # load-degressive: understeer
     for _ in range(3000):
         out = model.step(steer, speed, 0.01)
     length = PARAMS.wheelbase
@@ -84,11 +109,17 @@ def test_signs_in_a_left_turn():
     # in steady state the transient slip is the kinematic one
     assert out.front_slip_angle == pytest.approx(
         out.front_kinematic_slip_angle, rel=1e-9)
-    # each front tire gives the tire's force at half the axle load
-    force, moment = tire.side_slip(out.front_slip_angle, 1962.0)
+    # the front tires give the tire's forces at half the axle load -+ the
+    # front's share of the steady load transfer, 0.6 m V r h / t (eq V7)
+    transfer = 0.6 * 685.0 * 40 * KMH * out.yaw_rate * 0.50 / 1.42
+    assert 150.0 < transfer < 400.0  # inner 8-20 % lighter
+    inner, outer = (tire.side_slip(out.front_slip_angle, 1962.0 + sign
+                                   * transfer) for sign in (-1.0, 1.0))
     assert out.front_vertical_load == pytest.approx(1962.0, abs=0.05)
-    assert out.front_lateral_force == pytest.approx(force, rel=1e-3)
-    assert out.front_aligning_moment == pytest.approx(moment, rel=1e-3)
+    assert out.front_lateral_force == pytest.approx(
+        (inner[0] + outer[0]) / 2, rel=1e-3)
+    assert out.front_aligning_moment == pytest.approx(
+        (inner[1] + outer[1]) / 2, rel=1e-3)
     # reversing with the wheels left: yaw to the right, same circle
     model.reset()
     for _ in range(500):
@@ -181,7 +212,7 @@ def test_mirrored_pairs_cancel_the_tire_offsets():
     assert tire.side_slip(0.0, 1962.0)[0] > 30.0
     single = VehicleModel(tire)
     paired = VehicleModel(tire, parameters=VehicleParameters(
-        mirrored_pairs=True))
+        mirrored_pairs=True, cg_height=0.0))  # the pair at equal loads
     for _ in range(1000):
         pull = single.step(0.0, 100 * KMH, 0.01)
         straight = paired.step(0.0, 100 * KMH, 0.01)
@@ -326,3 +357,125 @@ def test_invalid_parameters_name_field_and_value(field, value):
         VehicleParameters(**{field: value})
     assert field in str(error.value)
     assert repr(value) in str(error.value)
+
+
+# -- against a two-track steady state, written here from the textbook ----
+def _axle_forces(tire, alpha, static_load, transfer):
+    """Return a tire and its mirror at static -+ transfer: (F_y, M_z)."""
+    left = tire.side_slip(alpha, np.full_like(alpha, static_load - transfer))
+    right = tire.side_slip(-alpha, np.full_like(alpha,
+                                                static_load + transfer))
+    return left[0] - right[0], left[1] - right[1]
+
+
+def _two_track_limit(tire, speed, transfer=True):
+    """
+    Return the largest steady a_y [m/s^2] of the default car on a tire.
+
+    A two-track balance at each a_y: the loads by Gillespie's steady
+    transfer with the roll centres at the ground, chi m a_y h / t front
+    and (1 - chi) m a_y h / t rear; the axle forces from the balance of
+    forces and yaw moments with the tires' aligning moments, F_f cos
+    delta = (m a_y b - M_zf - M_zr) / L, F_r = (m a_y a + M_zf + M_zr) /
+    L, iterated with the slips (the pre-peak inverse of each axle's
+    force) and delta = L a_y / V^2 - alpha_f + alpha_r; a_y is feasible
+    while neither axle needs more than its peak.  Bisection on a_y.
+    """
+    mass, a, b = 685.0, 1.0235, 1.4365
+    length, lever = a + b, 0.50 / 1.42 if transfer else 0.0
+    alpha = -np.linspace(0.0, 0.35, 3501)
+
+    def feasible(lateral):
+        front, front_moment = _axle_forces(
+            tire, alpha, mass * GRAVITY * b / length / 2,
+            0.6 * mass * lateral * lever)
+        rear, rear_moment = _axle_forces(
+            tire, alpha, mass * GRAVITY * a / length / 2,
+            0.4 * mass * lateral * lever)
+        top_f, top_r = np.argmax(front) + 1, np.argmax(rear) + 1
+        moments = steer = 0.0
+        for _ in range(30):
+            need_f = (b * mass * lateral - moments) / length / math.cos(
+                steer)
+            need_r = (a * mass * lateral + moments) / length
+            if need_f > front[top_f - 1] or need_r > rear[top_r - 1]:
+                return False
+            slip_f = np.interp(need_f, front[:top_f], alpha[:top_f])
+            slip_r = np.interp(need_r, rear[:top_r], alpha[:top_r])
+            moments = (np.interp(slip_f, alpha[::-1], front_moment[::-1])
+                       + np.interp(slip_r, alpha[::-1], rear_moment[::-1]))
+            steer = length * lateral / speed ** 2 - slip_f + slip_r
+        return True
+    low, high = 1.0, 15.0
+    for _ in range(40):
+        middle = 0.5 * (low + high)
+        low, high = (middle, high) if feasible(middle) else (low, middle)
+    return low
+
+
+def _ramp_peak(tire, parameters, speed):
+    """Peak a_y [m/s^2] of a 30 s steer ramp from 0 to 10 deg."""
+    model = VehicleModel(tire, parameters=parameters)
+    step, peak = 0.002, 0.0
+    for k in range(round(30.0 / step)):
+        out = model.step(10 * DEG * k / 15000, speed, step)
+        peak = max(peak, out.lateral_acceleration)
+    return peak
+
+
+def test_the_dry_limit_is_the_two_track_balance_s():
+    # Issue 19: with the static loads the single-track motion's limit was
+    # 5.5 % above the two-track one (the loads the steered axle uses);
+    # with eq V7's loads the ramp peaks at the two-track limit.
+    tire = MagicFormulaTire.from_tir(TIR)
+    speed = 60 * KMH
+    limit = _two_track_limit(tire, speed)
+    assert 0.80 * GRAVITY < limit < 0.85 * GRAVITY
+    paired = VehicleParameters(mirrored_pairs=True)
+    assert _ramp_peak(tire, paired, speed) == pytest.approx(limit, rel=2e-3)
+    static = _ramp_peak(tire, VehicleParameters(mirrored_pairs=True,
+                                                cg_height=0.0), speed)
+    assert static == pytest.approx(_two_track_limit(tire, speed, False),
+                                   rel=2e-3)
+    assert static > 1.04 * limit
+
+
+def _linear_axle(tire, load):
+    """Axle stiffness C [N/rad] and pneumatic trail t [m] at small slip."""
+    h = 1e-5
+    force, moment = _axle_forces(tire, np.array([-h, h]), load, 0.0)
+    slope = (force[1] - force[0]) / (2 * h)
+    return slope, -(moment[1] - moment[0]) / (2 * h) / slope
+
+
+def test_aligning_moments_add_the_understeer_of_their_trails():
+    # Issue 19: the tires' M_z enter the yaw balance (eq V2).  In the
+    # steady state of a linear axle, F = C alpha and M_z = -t F, the yaw
+    # balance (a - t_f) F_f = (b + t_r) F_r gives
+    #   K = m g ((b + t_r) / |C_f| - (a - t_f) / |C_r|) / (L - t_f + t_r),
+    # which for t_f = t_r = t is K_0 + m g t (1/|C_f| + 1/|C_r|) / L
+    # (Gillespie's aligning-torque understeer).  The shipped tire's
+    # slopes at zero slip, by finite differences of the file's tire.
+    tire = MagicFormulaTire.from_tir(TIR)
+    stiff_f, trail_f = _linear_axle(tire, PARAMS.front_axle_load / 2)
+    stiff_r, trail_r = _linear_axle(tire, PARAMS.rear_axle_load / 2)
+    mass_g, a, b = PARAMS.mass * GRAVITY, 1.0235, 1.4365
+    length = a + b
+    plain = mass_g * (b / -stiff_f - a / -stiff_r) / length
+    expected = mass_g * ((b + trail_r) / -stiff_f - (a - trail_f) / -stiff_r
+                         ) / (length - trail_f + trail_r)
+    # the shipped file: trails of 2-3 cm, about 0.0025 rad/g (issue 19)
+    assert 0.015 < trail_r < trail_f < 0.035
+    assert 0.0015 < expected - plain < 0.0035
+    # docs/slip_and_vehicle.md's figures: K_0, the trails' part, K
+    assert (plain, expected - plain, expected) == pytest.approx(
+        (0.0093, 0.0024, 0.0117), abs=5e-5)
+    model = VehicleModel(tire, parameters=VehicleParameters(
+        mirrored_pairs=True, cg_height=0.0))
+    speed, steer = 100 * KMH, 1e-3
+    for _ in range(1000):
+        out = model.step(steer, speed, 0.01)
+    measured = (steer - length * out.yaw_rate / speed) / (
+        out.lateral_acceleration / GRAVITY)
+    assert measured == pytest.approx(expected, rel=5e-3)
+    assert measured - plain > 0.0  # the aligning moments understeer
