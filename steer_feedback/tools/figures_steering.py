@@ -63,7 +63,8 @@ PARKING_RATE = 60.0 * RAD_PER_DEG  # rad/s at the hand wheel
 PARKING_OVERTRAVEL = 0.1  # rad, 5.7 deg into the soft end stop
 READ_ANGLE = 90.0 * RAD_PER_DEG  # rad, where the parking torque is read
 # 'weave': ISO 13674-1's weave, its amplitude scaled from a first run of
-# CALIBRATION_STEER to WEAVE_ACCELERATION peak
+# CALIBRATION_STEER to WEAVE_ACCELERATION peak, then once more from a run
+# at that amplitude (the response is not linear: the load transfer)
 WEAVE_SPEED_KMH = 100.0
 WEAVE_FREQUENCY = 0.2  # Hz
 WEAVE_ACCELERATION = 0.2 * STANDARD_GRAVITY  # m/s^2, peak
@@ -72,7 +73,8 @@ WEAVE_MEASURE = 2.0 / WEAVE_FREQUENCY  # s, the two settled periods
 CALIBRATION_STEER = 1.0 * RAD_PER_DEG  # rad, road wheel
 CENTRE_SHARE = 0.25  # the centre fit: |x| within this share of its peak
 # 'lanechange': delta = A sin(2 pi (t - LANE_START) / LANE_PERIOD) for one
-# period, A scaled from a first run for LANE_OFFSET at the end of the run
+# period, A scaled from a first run for LANE_OFFSET at the end of the run,
+# then once more from a run at that amplitude
 LANE_SPEED_KMH = 80.0
 LANE_PERIOD = 3.0  # s
 LANE_START = 0.5  # s straight before
@@ -291,10 +293,12 @@ def centre_width(run, parts):
 
 def weave(settings):
     """Return (OnCentre, settled Run) of the weave at 0.2 g."""
-    first = weave_run(settings, CALIBRATION_STEER, WEAVE_SETTLE
-                      + 1.0 / WEAVE_FREQUENCY).window(WEAVE_SETTLE)
-    steer = CALIBRATION_STEER * WEAVE_ACCELERATION / float(
-        np.max(np.abs(first.lateral_acceleration)))
+    steer = CALIBRATION_STEER
+    for _ in range(2):  # scaled from 1 deg, then from the scaled run
+        first = weave_run(settings, steer, WEAVE_SETTLE
+                          + 1.0 / WEAVE_FREQUENCY).window(WEAVE_SETTLE)
+        steer *= WEAVE_ACCELERATION / float(
+            np.max(np.abs(first.lateral_acceleration)))
     run = weave_run(settings, steer, WEAVE_SETTLE + WEAVE_MEASURE).window(
         WEAVE_SETTLE)
     total = run.part('total')
@@ -364,8 +368,10 @@ def lane_change_run(settings, steer):
 def lane_change(settings):
     """Return (LaneChange, Run) of the lane change to LANE_OFFSET."""
     speed = LANE_SPEED_KMH * MPS_PER_KMH
-    first = lane_change_run(settings, CALIBRATION_STEER)
-    steer = CALIBRATION_STEER * LANE_OFFSET / first.lateral_offset(speed)[1][-1]
+    steer = CALIBRATION_STEER
+    for _ in range(2):  # scaled from 1 deg, then from the scaled run
+        first = lane_change_run(settings, steer)
+        steer *= LANE_OFFSET / first.lateral_offset(speed)[1][-1]
     run = lane_change_run(settings, steer)
     heading, offset = run.lateral_offset(speed)
     return LaneChange(steer, float(offset[-1]), float(heading[-1]),

@@ -10,12 +10,16 @@ the figures are checked against hand calculations of the steering system
 (docs/steering_system.md) and the paper's M_f,lim.
 """
 
+from dataclasses import replace
 import math
 
 import matplotlib.image
 import numpy as np
 import pytest
 from steer_feedback.feedback import FeedbackLoop
+from steer_feedback.model.axle import (ackermann_levers,
+                                       gravity_centring_moment,
+                                       road_wheel_angles)
 from steer_feedback.tools import figures_steering as fs
 from steer_feedback.tools.units import RAD_PER_DEG
 from support.figures import NUMBER, results_section, run_paper_figures
@@ -164,8 +168,22 @@ def test_parking_reaches_the_end_stops_and_the_gravity_at_lock(settings,
           + config.end_stop_damping * fs.PARKING_RATE), rel=1e-6)
     assert result.at_stop == pytest.approx(run.part('total')[top],
                                            abs=1e-12)
-    # the hand calculation of docs/steering_system.md: -2.8 N m at lock
-    assert result.gravity_at_stop == pytest.approx(-2.8, abs=0.1)
+    # the gravity centring at the stop: both wheels at their angles turned
+    # about their inclined axes (model.axle, against a brute-force disc in
+    # test/model/test_axle.py) at the static load, through the levers and
+    # the ratio
+    mean = hand[top] / 15.2
+    geometry = replace(config.axle_geometry, static_front_axle_load=(
+        config.vehicle.front_axle_load))
+    by_axle = sum(
+        lever * gravity_centring_moment(side, angle,
+                                        config.vehicle.front_axle_load / 2,
+                                        geometry)
+        for side, angle, lever in zip(('left', 'right'),
+                                      road_wheel_angles(mean, geometry),
+                                      ackermann_levers(mean, geometry)))
+    assert result.gravity_at_stop == pytest.approx(by_axle / 15.2, rel=1e-3)
+    assert -3.3 < result.gravity_at_stop < -2.9
     # and the command is the output stage's: clamped to max_torque
     assert result.command_limit == pytest.approx(config.max_torque,
                                                  abs=1e-9)
