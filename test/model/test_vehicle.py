@@ -15,6 +15,7 @@ from steer_feedback.model import (MagicFormulaTire, VehicleModel,
 from steer_feedback.model.contact_patch import GRAVITY
 from steer_feedback.model.phi import phi_step
 from support import REPO
+from support.two_track import axle_forces, two_track_limit
 from test_slip import SimpleTire
 
 KMH = 1.0 / 3.6
@@ -359,60 +360,7 @@ def test_invalid_parameters_name_field_and_value(field, value):
     assert repr(value) in str(error.value)
 
 
-# -- against a two-track steady state, written here from the textbook ----
-def _axle_forces(tire, alpha, static_load, transfer):
-    """Return a tire and its mirror at static -+ transfer: (F_y, M_z)."""
-    left = tire.side_slip(alpha, np.full_like(alpha, static_load - transfer))
-    right = tire.side_slip(-alpha, np.full_like(alpha,
-                                                static_load + transfer))
-    return left[0] - right[0], left[1] - right[1]
-
-
-def _two_track_limit(tire, speed, transfer=True):
-    """
-    Return the largest steady a_y [m/s^2] of the default car on a tire.
-
-    A two-track balance at each a_y: the loads by Gillespie's steady
-    transfer with the roll centres at the ground, chi m a_y h / t front
-    and (1 - chi) m a_y h / t rear; the axle forces from the balance of
-    forces and yaw moments with the tires' aligning moments, F_f cos
-    delta = (m a_y b - M_zf - M_zr) / L, F_r = (m a_y a + M_zf + M_zr) /
-    L, iterated with the slips (the pre-peak inverse of each axle's
-    force) and delta = L a_y / V^2 - alpha_f + alpha_r; a_y is feasible
-    while neither axle needs more than its peak.  Bisection on a_y.
-    """
-    mass, a, b = 685.0, 1.0235, 1.4365
-    length, lever = a + b, 0.50 / 1.42 if transfer else 0.0
-    alpha = -np.linspace(0.0, 0.35, 3501)
-
-    def feasible(lateral):
-        front, front_moment = _axle_forces(
-            tire, alpha, mass * GRAVITY * b / length / 2,
-            0.6 * mass * lateral * lever)
-        rear, rear_moment = _axle_forces(
-            tire, alpha, mass * GRAVITY * a / length / 2,
-            0.4 * mass * lateral * lever)
-        top_f, top_r = np.argmax(front) + 1, np.argmax(rear) + 1
-        moments = steer = 0.0
-        for _ in range(30):
-            need_f = (b * mass * lateral - moments) / length / math.cos(
-                steer)
-            need_r = (a * mass * lateral + moments) / length
-            if need_f > front[top_f - 1] or need_r > rear[top_r - 1]:
-                return False
-            slip_f = np.interp(need_f, front[:top_f], alpha[:top_f])
-            slip_r = np.interp(need_r, rear[:top_r], alpha[:top_r])
-            moments = (np.interp(slip_f, alpha[::-1], front_moment[::-1])
-                       + np.interp(slip_r, alpha[::-1], rear_moment[::-1]))
-            steer = length * lateral / speed ** 2 - slip_f + slip_r
-        return True
-    low, high = 1.0, 15.0
-    for _ in range(40):
-        middle = 0.5 * (low + high)
-        low, high = (middle, high) if feasible(middle) else (low, middle)
-    return low
-
-
+# -- against a two-track steady state (support/two_track.py) ------------
 def _ramp_peak(tire, parameters, speed):
     """Peak a_y [m/s^2] of a 30 s steer ramp from 0 to 10 deg."""
     model = VehicleModel(tire, parameters=parameters)
@@ -429,13 +377,13 @@ def test_the_dry_limit_is_the_two_track_balance_s():
     # with eq V7's loads the ramp peaks at the two-track limit.
     tire = MagicFormulaTire.from_tir(TIR)
     speed = 60 * KMH
-    limit = _two_track_limit(tire, speed)
+    limit = two_track_limit(tire, speed)
     assert 0.80 * GRAVITY < limit < 0.85 * GRAVITY
     paired = VehicleParameters(mirrored_pairs=True)
     assert _ramp_peak(tire, paired, speed) == pytest.approx(limit, rel=2e-3)
     static = _ramp_peak(tire, VehicleParameters(mirrored_pairs=True,
                                                 cg_height=0.0), speed)
-    assert static == pytest.approx(_two_track_limit(tire, speed, False),
+    assert static == pytest.approx(two_track_limit(tire, speed, False),
                                    rel=2e-3)
     assert static > 1.04 * limit
 
@@ -443,7 +391,7 @@ def test_the_dry_limit_is_the_two_track_balance_s():
 def _linear_axle(tire, load):
     """Axle stiffness C [N/rad] and pneumatic trail t [m] at small slip."""
     h = 1e-5
-    force, moment = _axle_forces(tire, np.array([-h, h]), load, 0.0)
+    force, moment = axle_forces(tire, np.array([-h, h]), load, 0.0)
     slope = (force[1] - force[0]) / (2 * h)
     return slope, -(moment[1] - moment[0]) / (2 * h) / slope
 

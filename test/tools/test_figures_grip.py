@@ -17,9 +17,11 @@ file's own mu_y the wet limit is mu g within 15 %.
 import matplotlib.image
 import numpy as np
 import pytest
+from steer_feedback.feedback.tire_files import road_tires
 from steer_feedback.tools import figures_grip as fg
 from steer_feedback.tools.figures_steering import STANDARD_GRAVITY
 from support.figures import NUMBER, results_section, run_paper_figures
+from support.two_track import two_track_limit
 
 G = STANDARD_GRAVITY
 
@@ -89,14 +91,21 @@ def test_the_limit_follows_the_road(ramps):
     assert dry.grip.file_friction == dry.grip.road_friction
 
 
-def test_the_tires_friction_on_the_road_sets_the_limit(ramps):
+def test_the_tires_friction_on_the_road_sets_the_limit(settings, ramps):
     # The car's limit is the tires' friction on the road times g (the
     # front axle saturates first), whatever the file's surface is said to
     # be: with the shipped file mu it is 0.3 x mu_y / 0.7, and with the
-    # file's own mu_y as its surface it is the road's 0.3 g.
-    for ramp in ramps:
+    # file's own mu_y as its surface it is the road's 0.3 g.  On the dry
+    # road the lateral load transfer takes it further below mu_y g (issue
+    # 19, part 3): there it is the two-track steady balance's.
+    for ramp in ramps[1:]:
         grip = ramp.grip
         assert grip.limit / G == pytest.approx(grip.tire_friction, rel=0.05)
+    dry = ramps[0].grip
+    tire = road_tires(settings[1], dry.road_friction)[0]
+    assert dry.limit == pytest.approx(
+        two_track_limit(tire, fg.SPEED_KMH / 3.6), rel=5e-3)
+    assert dry.limit / G < 0.95 * dry.tire_friction
     own = ramps[2].grip
     assert own.file_friction == pytest.approx(ramps[0].grip.tire_friction)
     assert own.limit / G == pytest.approx(fg.WET_FRICTION, rel=0.15)
