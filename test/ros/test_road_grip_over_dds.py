@@ -16,10 +16,8 @@ moves toward the wet road's.
 import math
 
 import pytest
-from rclpy.parameter import Parameter
 from steer_feedback.feedback.tire_files import road_tires
-from steer_feedback.ros.node import SteerFeedbackNode
-from support.dds import Peer, SimClock, Spinner
+from support.dds import stepped_node
 
 DEG = math.pi / 180.0
 DT = 0.002  # s per /clock step: one tick each
@@ -28,12 +26,7 @@ INPUTS = {'angle': 1.5 * DEG, 'rate': 0.0, 'speed': 60.0 / 3.6}
 
 def test_a_mu_step_by_set_parameters_moves_the_torque_within_max_step(
         context):
-    node = SteerFeedbackNode(context=context, parameter_overrides=[
-        Parameter('use_sim_time', value=True)])
-    peer = Peer(context)
-    spinner = Spinner(context, node, peer)
-    clock = SimClock(peer, node)
-    try:
+    with stepped_node(context) as (node, peer, clock):
         clock.start()
         before = clock.steps(400, DT, **INPUTS)  # 0.8 s: turning
         result, = peer.set_parameters(road__friction_coefficient=0.3)
@@ -53,7 +46,3 @@ def test_a_mu_step_by_set_parameters_moves_the_torque_within_max_step(
             config.front_tire.params.lmuy * 0.3
             / config.file_friction_coefficient, rel=1e-15)
         assert abs(after[-1] - before[-1]) > 0.05  # the feel changed
-    finally:
-        spinner.stop()
-        node.destroy_node()
-        peer.destroy_node()

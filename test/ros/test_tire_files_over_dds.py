@@ -25,6 +25,7 @@ import steer_feedback.ros.node as node_module
 from steer_feedback.ros.node import SteerFeedbackNode
 from support import REPO
 from support.dds import node_and_peer, Peer, SimClock, Spinner, start_node
+from support.dds import stepped_node
 from support.dds import stop_node
 
 DEG = math.pi / 180.0
@@ -163,12 +164,7 @@ def test_a_refused_tire_keeps_the_old_one_in_lockstep(
         os.mkfifo(path)
     else:
         path = _edited(tmp_path, 'PDY1', '0')
-    node = SteerFeedbackNode(context=context, parameter_overrides=[
-        Parameter('use_sim_time', value=True)])
-    peer = Peer(context)
-    spinner = Spinner(context, node, peer)
-    clock = SimClock(peer, node)
-    try:
+    with stepped_node(context) as (node, peer, clock):
         clock.start()
         before = clock.steps(30, 0.001, rate=20 * DEG, speed=5.0)
         tire = node.loop.config.front_tire
@@ -179,7 +175,3 @@ def test_a_refused_tire_keeps_the_old_one_in_lockstep(
         assert node.loop.config.front_tire is tire
         assert all(math.isfinite(t) for t in before + after)
         assert after[-1] != 0.0
-    finally:
-        spinner.stop()
-        node.destroy_node()
-        peer.destroy_node()

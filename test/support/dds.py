@@ -219,6 +219,27 @@ class SimClock:
         return peer.latest(peer.torque)
 
 
+@contextlib.contextmanager
+def stepped_node(context, *overrides):
+    """
+    Run the node in this process on use_sim_time, stepped by a SimClock.
+
+    Yield (node, peer, clock); overrides are rclpy Parameters on top of
+    use_sim_time and the shipped defaults.
+    """
+    from steer_feedback.ros.node import SteerFeedbackNode
+    node = SteerFeedbackNode(context=context, parameter_overrides=[
+        Parameter('use_sim_time', value=True), *overrides])
+    peer = Peer(context)
+    spinner = Spinner(context, node, peer)
+    try:
+        yield node, peer, SimClock(peer, node)
+    finally:
+        spinner.stop()
+        node.destroy_node()
+        peer.destroy_node()
+
+
 def start_node(*ros_args, params=PARAMS):
     """Run `python -m steer_feedback.node` with the test environment."""
     command = [sys.executable, '-m', 'steer_feedback.node', '--ros-args']
