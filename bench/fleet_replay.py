@@ -88,6 +88,14 @@ def _hwm_kib(pid):
     return None
 
 
+def _machine_ticks():
+    """/proc/stat's all-CPU line: {'busy', 'steal'} in clock ticks."""
+    with open('/proc/stat') as stream:
+        fields = [int(v) for v in stream.readline().split()[1:]]
+    user, nice, system, idle, iowait, irq, softirq, steal = fields[:8]
+    return {'busy': user + nice + system + irq + softirq, 'steal': steal}
+
+
 def _children_cpu_s():
     usage = resource.getrusage(resource.RUSAGE_CHILDREN)
     return usage.ru_utime + usage.ru_stime
@@ -166,16 +174,24 @@ def jobs(workdir, repeats):
     for k in range(1, JOB_DRIVES):
         shutil.copytree(first, os.path.join(drives, f'drive-{k}'))
     walls, cores, loads = {1: [], 2: []}, {1: [], 2: []}, {1: [], 2: []}
+    others, steal = {1: [], 2: []}, {1: [], 2: []}
+    tick_s = 1.0 / os.sysconf('SC_CLK_TCK')
     for repeat in range(repeats):
         for count in ((1, 2) if repeat % 2 == 0 else (2, 1)):
             out = os.path.join(workdir, f'jobs{count}-{repeat}')
             loads[count].append(os.getloadavg()[0])
+            before = _machine_ticks()
             wall, _, _, _, cpu = cli_peak([drives, '-o', out, '--jobs',
                                            str(count), '--quiet'])
+            after = _machine_ticks()
             walls[count].append(wall)
             cores[count].append(cpu / wall)
+            # the cores other processes took, and the hypervisor's steal
+            others[count].append(max(0.0, (after['busy'] - before['busy']) * tick_s
+                                     - cpu) / wall)
+            steal[count].append((after['steal'] - before['steal']) * tick_s / wall)
             shutil.rmtree(out, ignore_errors=True)
-    return walls, cores, loads
+    return walls, cores, loads, others, steal
 
 
 def run(repeats=3, quick=False, log=print, durations=None):
@@ -183,7 +199,7 @@ def run(repeats=3, quick=False, log=print, durations=None):
     with tempfile.TemporaryDirectory(prefix='bench-fleet-') as workdir:
         rows = memory(workdir, durations, log)
         timed = parts(workdir, repeats)
-        walls, cores, loads = jobs(workdir, 1 if quick else max(2, repeats))
+        walls, cores, loads, others, steal = jobs(workdir, 1 if quick else max(2, repeats))
     peaks = {row['duration_s']: row['peak_mb'] for row in rows}
     results = {'rate_hz': RATE_HZ, 'drives': rows,
                'peak_mb_longest': peaks[durations[-1]],
@@ -198,6 +214,7 @@ def run(repeats=3, quick=False, log=print, durations=None):
                'jobs1_s': spread(walls[1]), 'jobs2_s': spread(walls[2]),
                'jobs1_cores': spread(cores[1]), 'jobs2_cores': spread(cores[2]),
                'jobs_load_average': spread(loads[1] + loads[2]),
+               'jobs2_other_cores': spread(others[2]), 'jobs2_steal_cores': spread(steal[2]),
                'jobs_speedup': spread([a / b for a, b in zip(walls[1],
                                                              walls[2])])}
     log(f'  fleet: peak {results["peak_mb_longest"]:.0f} MB at {durations[-1]:g} s, '
@@ -209,7 +226,9 @@ def run(repeats=3, quick=False, log=print, durations=None):
         f'{results["jobs_speedup"]["median"]:.2f}x, using '
         f'{results["jobs2_cores"]["median"]:.2f} cores (--jobs 1: '
         f'{results["jobs1_cores"]["median"]:.2f}) at load '
-        f'{results["jobs_load_average"]["median"]:.1f}')
+        f'{results["jobs_load_average"]["median"]:.1f}; meanwhile other processes took '
+        f'{results["jobs2_other_cores"]["median"]:.2f} cores and the hypervisor stole '
+        f'{results["jobs2_steal_cores"]["median"]:.2f}')
     return results
 
 
@@ -228,7 +247,11 @@ def markdown(results):
                 + (f' on {results["jobs2_cores"]["median"]:.2f} cores (`--jobs 1`: '
                    f'{results["jobs1_cores"]["median"]:.2f}) at load average '
                    f'{results["jobs_load_average"]["median"]:.1f}'
-                   if 'jobs2_cores' in results else '') + '.')
+                   if 'jobs2_cores' in results else '')
+                + (f'; during `--jobs 2` other processes took '
+                   f'{results["jobs2_other_cores"]["median"]:.2f} cores and the '
+                   f'hypervisor stole {results["jobs2_steal_cores"]["median"]:.2f} '
+                   '(/proc/stat)' if 'jobs2_steal_cores' in results else '') + '.')
     return '\n'.join(text) + '\n'
 
 

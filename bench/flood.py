@@ -119,9 +119,17 @@ def _cpu_seconds(pid):
 
 
 class TorqueMonitor:
-    """Torque arrival times, spun in a thread of this process."""
+    """
+    Torque arrival times, spun in a thread of this process.
 
-    def __init__(self):
+    With ``loop_rates``, also the node's own count of its ticks: each
+    /diagnostics 'loop' status's 'rate achieved [Hz]' (the node's last
+    steady second, ros/diagnostics.loop_status) with its arrival time,
+    in ``self.loop_rates``, so a figure can tell the ticks the node ran
+    from the torque messages that reached this process.
+    """
+
+    def __init__(self, loop_rates=False):
         import rclpy
         from rclpy.executors import SingleThreadedExecutor
         from std_msgs.msg import Float64
@@ -129,13 +137,26 @@ class TorqueMonitor:
         rclpy.init(context=self.context)
         self.node = rclpy.create_node('bench_flood_monitor', context=self.context)
         self.times = []
+        self.loop_rates = []  # (arrival time [s], node's ticks [Hz])
         self.node.create_subscription(
             Float64, 'steering/feedback_torque',
             lambda msg: self.times.append(time.monotonic()), 100)
+        if loop_rates:
+            from diagnostic_msgs.msg import DiagnosticArray
+            self.node.create_subscription(
+                DiagnosticArray, '/diagnostics', self._diagnostics, 10)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self._thread = threading.Thread(target=self.executor.spin, daemon=True)
         self._thread.start()
+
+    def _diagnostics(self, message):
+        arrived = time.monotonic()
+        for status in message.status:
+            if status.name == 'steer_feedback: loop':
+                for pair in status.values:
+                    if pair.key == 'rate achieved [Hz]':
+                        self.loop_rates.append((arrived, float(pair.value)))
 
     def close(self):
         import rclpy

@@ -157,7 +157,7 @@ def run_once(overrides, joints, rate, duration, *, warmup=2.0, log=print):
     node's CPU share, and in the flood the published rate and the torque
     rate over the quiet window's (of_quiet).
     """
-    monitor = TorqueMonitor()
+    monitor = TorqueMonitor(loop_rates=True)
     node = benchlib.start_node(*benchlib.parameter_arguments(overrides))
     try:
         benchlib.wait_for_torque(node, monitor, 'joint_flood')
@@ -169,24 +169,41 @@ def run_once(overrides, joints, rate, duration, *, warmup=2.0, log=print):
         report, cpu_share = _flood_window(node, monitor, joints, rate, duration, warmup)
     finally:
         benchlib.stop_processes(node)
-        times = list(monitor.times)
+        times, loop_rates = list(monitor.times), list(monitor.loop_rates)
         monitor.close()
     quiet = _window_figures(times, quiet_start, quiet_end)
     flood = _window_figures(times, report['start'], report['end'])
-    quiet.update(cpu_share=quiet_cpu, published_hz=0.0, of_quiet=1.0)
+    quiet.update(cpu_share=quiet_cpu, published_hz=0.0, of_quiet=1.0,
+                 node_tick_hz=node_tick_rate(loop_rates, quiet_start, quiet_end))
     flood.update(cpu_share=cpu_share, of_quiet=flood['torque_hz'] / quiet['torque_hz'],
-                 published_hz=report['sent'] / (report['end'] - report['start'] + warmup))
+                 published_hz=report['sent'] / (report['end'] - report['start'] + warmup),
+                 node_tick_hz=node_tick_rate(loop_rates, report['start'], report['end']))
     log(f'  {overrides or "shipped"}: no JointState -> torque {quiet["torque_hz"]:.0f} Hz; '
         f'{joints} joints ({report["bytes"]} B) at {flood["published_hz"]:.0f} Hz -> torque '
         f'{flood["torque_hz"]:.0f} Hz ({flood["of_quiet"]:.0%} of the quiet window), worst 1 s '
         f'{flood["worst_1s_hz"]} Hz, longest gap {flood["longest_gap_s"] * 1e3:.0f} ms, '
-        f'node CPU {quiet_cpu:.0%} -> {cpu_share:.0%} of a core')
+        f'node CPU {quiet_cpu:.0%} -> {cpu_share:.0%} of a core; the node ticked '
+        f'{quiet["node_tick_hz"]:.0f} -> {flood["node_tick_hz"]:.0f} Hz')
     return {'quiet': quiet, 'flood': flood}
 
 
 FIGURES = ('published_hz', 'torque_hz', 'of_quiet', 'rate_ratio', 'worst_1s_hz',
-           'longest_gap_s', 'cpu_share')
+           'longest_gap_s', 'cpu_share', 'node_tick_hz')
 WINDOWS = ('quiet', 'flood')
+
+
+def node_tick_rate(loop_rates, start, end):
+    """
+    Return the node's own tick rate [Hz] over [start, end] (monotonic s).
+
+    The mean of its /diagnostics 'rate achieved [Hz]' that arrived in the
+    window after its first second (each covers the second before it);
+    NaN when none did.  Beside the torque messages this process received,
+    it tells ticks the node did not run from messages the transport did
+    not deliver.
+    """
+    inside = [rate for arrived, rate in loop_rates if start + 1.0 <= arrived <= end]
+    return sum(inside) / len(inside) if inside else float('nan')
 
 
 def configurations(joints):
@@ -222,18 +239,22 @@ def run(repeats=1, duration=10.0, joints=10000, rate=500.0, warmup=2.0, log=prin
 def markdown(results):
     """Return the table: median (min-max) over the repeats."""
     from report import mmm, pct, table
-    header = ['configuration', 'window', 'JointStates [msg/s]', 'torque [Hz]',
+    header = ['configuration', 'window', 'JointStates [msg/s]', 'torque received [Hz]',
               'of the quiet window [%]', 'worst 1 s [Hz]', 'longest gap [ms]',
-              'node CPU [% of a core]']
+              'node CPU [% of a core]', "the node's ticks [Hz]"]
     rows = [[c['configuration'], w['window'], mmm(w['published_hz']), mmm(w['torque_hz']),
              pct(w['of_quiet']), mmm(w['worst_1s_hz']), mmm(w['longest_gap_s'], 1e3),
-             pct(w['cpu_share'])]
+             pct(w['cpu_share']),
+             mmm(w['node_tick_hz']) if 'node_tick_hz' in w else '']
             for c in results['configurations'] for w in c['windows']]
     costs = '; '.join(f'{label}: {ms:.2f} ms' for label, ms in results['tick_cpu_ms'].items())
     return (f'### Large JointStates\n\nThe node as shipped, a {results["window_s"]:g} s window '
             f'with no JointState, then one of {results["joints"]}-joint JointStates at '
             f'{results["rate_hz"]:g} Hz from another process (issue 20 item 8: the rate held). '
-            f'CPU of a tick with 10 such messages waiting: {costs}.\n\n'
+            f'CPU of a tick with 10 such messages waiting: {costs}.  *Torque received*: '
+            'the torque messages that reached the subscriber of the bench (the judged '
+            "figure); *the node's ticks*: the ticks the node counted itself (its "
+            "/diagnostics), so a gap between the two is the transport's, not the loop's.\n\n"
             + table(header, rows))
 
 

@@ -284,9 +284,11 @@ def verdicts(results):
     if joints:
         shipped = joints['configurations'][0]
         share = shipped['windows'][-1]['of_quiet']
+        ticks = shipped['windows'][-1].get('node_tick_hz')
+        ticks = f" (the node's own ticks: {mmm(ticks)} Hz)" if ticks else ''
         out.append((f'large JointStates: torque with {joints["joints"]}-joint messages at '
                     f'{joints["rate_hz"]:g} Hz >= 90 % of the rate without (issue 20, '
-                    f'{shipped["configuration"]})', pct(share) + ' %',
+                    f'{shipped["configuration"]})', pct(share) + ' %' + ticks,
                     share['min'] >= JOINT_FLOOD_SHARE))
     accuracy = results.get('accuracy')
     if accuracy:
