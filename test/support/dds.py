@@ -23,8 +23,33 @@ from std_msgs.msg import Float64
 from support import PARAMS, REPO
 
 
+def _between_spins(method):
+    """Run a Node method while the node's Spinner, if any, is between spins."""
+    def paused(self, *args, **kwargs):
+        spinner = getattr(self, 'spinner', None)
+        with spinner.paused() if spinner else contextlib.nullcontext():
+            return method(self, *args, **kwargs)
+    paused.__name__ = method.__name__
+    return paused
+
+
 class Peer(Node):
-    """Publishes angle/rate/speed (and /clock); records the outputs."""
+    """
+    Publishes angle/rate/speed (and /clock); records the outputs.
+
+    Its entities are created and destroyed between two of its Spinner's
+    spins: rclpy does not guard a node's entity lists against a change
+    from another thread while an executor waits on them (ros2/rclpy#255,
+    #663), and a test thread that adds a publisher or a client to a
+    spinning peer can crash the test process.
+    """
+
+    create_publisher = _between_spins(Node.create_publisher)
+    create_subscription = _between_spins(Node.create_subscription)
+    create_client = _between_spins(Node.create_client)
+    destroy_publisher = _between_spins(Node.destroy_publisher)
+    destroy_subscription = _between_spins(Node.destroy_subscription)
+    destroy_client = _between_spins(Node.destroy_client)
 
     def __init__(self, context, name='test_peer', namespace=''):
         super().__init__(name, namespace=namespace, context=context)
@@ -116,22 +141,59 @@ class Peer(Node):
 
 
 class Spinner:
-    """Spin nodes in a background thread with their own executor."""
+    """
+    Spin nodes in a background thread with their own executor.
+
+    paused() holds the thread between two spins (each waits at most
+    10 ms), for a change of a spun node's entities from another thread.
+    """
 
     def __init__(self, context, *nodes):
         self.executor = SingleThreadedExecutor(context=context)
         for node in nodes:
             self.executor.add_node(node)
+            if isinstance(node, Peer):
+                node.spinner = self
         self._stop = threading.Event()
+        self._turn = threading.Condition()
+        self._pauses, self._spinning = 0, False
         self._thread = threading.Thread(target=self._run, daemon=True)
         self._thread.start()
 
     def _run(self):
         while not self._stop.is_set():
-            self.executor.spin_once(timeout_sec=0.01)
+            with self._turn:
+                while self._pauses and not self._stop.is_set():
+                    self._turn.wait(0.05)
+                self._spinning = True
+            try:
+                self.executor.spin_once(timeout_sec=0.01)
+            finally:
+                with self._turn:
+                    self._spinning = False
+                    self._turn.notify_all()
+
+    @contextlib.contextmanager
+    def paused(self):
+        """Hold the spinning thread between two spins while in the block."""
+        if threading.current_thread() is self._thread:  # from a callback
+            yield
+            return
+        with self._turn:
+            self._pauses += 1
+            while self._spinning:
+                self._turn.wait()
+        try:
+            yield
+        finally:
+            with self._turn:
+                self._pauses -= 1
+                self._turn.notify_all()
 
     def stop(self):
         self._stop.set()
+        with self._turn:
+            self._turn.notify_all()
         self._thread.join(timeout=5)
         self.executor.shutdown()
 
