@@ -166,6 +166,29 @@ def parts(workdir, repeats):
     return found
 
 
+CONTROL_LOOP = 'x = 0\nfor i in range(12_000_000):\n    x += i * i\n'  # ~1 s of one core
+
+
+def control_wall(count):
+    """
+    Wall [s] of JOB_DRIVES pure-Python loops run ``count`` at a time.
+
+    The machine's own answer to --jobs: the same work in separate
+    processes with nothing to share, so its speed-up from 1 to 2 at a
+    time is the most the cores this run was given allow.
+    """
+    began = time.perf_counter()
+    waiting = list(range(JOB_DRIVES))
+    running = []
+    while waiting or running:
+        while waiting and len(running) < count:
+            waiting.pop()
+            running.append(subprocess.Popen([sys.executable, '-c', CONTROL_LOOP]))
+        running[0].wait()
+        running = [p for p in running if p.poll() is None]
+    return time.perf_counter() - began
+
+
 def jobs(workdir, repeats):
     """Wall [s], cores used and load of JOB_DRIVES drives, --jobs 1 and 2."""
     drives = os.path.join(workdir, 'drives')
@@ -174,10 +197,11 @@ def jobs(workdir, repeats):
     for k in range(1, JOB_DRIVES):
         shutil.copytree(first, os.path.join(drives, f'drive-{k}'))
     walls, cores, loads = {1: [], 2: []}, {1: [], 2: []}, {1: [], 2: []}
-    others, steal = {1: [], 2: []}, {1: [], 2: []}
+    others, steal, control = {1: [], 2: []}, {1: [], 2: []}, {1: [], 2: []}
     tick_s = 1.0 / os.sysconf('SC_CLK_TCK')
     for repeat in range(repeats):
         for count in ((1, 2) if repeat % 2 == 0 else (2, 1)):
+            control[count].append(control_wall(count))
             out = os.path.join(workdir, f'jobs{count}-{repeat}')
             loads[count].append(os.getloadavg()[0])
             before = _machine_ticks()
@@ -191,7 +215,7 @@ def jobs(workdir, repeats):
                                      - cpu) / wall)
             steal[count].append((after['steal'] - before['steal']) * tick_s / wall)
             shutil.rmtree(out, ignore_errors=True)
-    return walls, cores, loads, others, steal
+    return walls, cores, loads, others, steal, control
 
 
 def run(repeats=3, quick=False, log=print, durations=None):
@@ -199,7 +223,8 @@ def run(repeats=3, quick=False, log=print, durations=None):
     with tempfile.TemporaryDirectory(prefix='bench-fleet-') as workdir:
         rows = memory(workdir, durations, log)
         timed = parts(workdir, repeats)
-        walls, cores, loads, others, steal = jobs(workdir, 1 if quick else max(2, repeats))
+        walls, cores, loads, others, steal, control = jobs(
+            workdir, 1 if quick else max(2, repeats))
     peaks = {row['duration_s']: row['peak_mb'] for row in rows}
     results = {'rate_hz': RATE_HZ, 'drives': rows,
                'peak_mb_longest': peaks[durations[-1]],
@@ -215,6 +240,7 @@ def run(repeats=3, quick=False, log=print, durations=None):
                'jobs1_cores': spread(cores[1]), 'jobs2_cores': spread(cores[2]),
                'jobs_load_average': spread(loads[1] + loads[2]),
                'jobs2_other_cores': spread(others[2]), 'jobs2_steal_cores': spread(steal[2]),
+               'control_speedup': spread([a / b for a, b in zip(control[1], control[2])]),
                'jobs_speedup': spread([a / b for a, b in zip(walls[1],
                                                              walls[2])])}
     log(f'  fleet: peak {results["peak_mb_longest"]:.0f} MB at {durations[-1]:g} s, '
@@ -228,7 +254,8 @@ def run(repeats=3, quick=False, log=print, durations=None):
         f'{results["jobs1_cores"]["median"]:.2f}) at load '
         f'{results["jobs_load_average"]["median"]:.1f}; meanwhile other processes took '
         f'{results["jobs2_other_cores"]["median"]:.2f} cores and the hypervisor stole '
-        f'{results["jobs2_steal_cores"]["median"]:.2f}')
+        f'{results["jobs2_steal_cores"]["median"]:.2f}; {JOB_DRIVES} pure-Python loops, '
+        f'2 at a time vs 1: {results["control_speedup"]["median"]:.2f}x')
     return results
 
 
@@ -251,7 +278,11 @@ def markdown(results):
                 + (f'; during `--jobs 2` other processes took '
                    f'{results["jobs2_other_cores"]["median"]:.2f} cores and the '
                    f'hypervisor stole {results["jobs2_steal_cores"]["median"]:.2f} '
-                   '(/proc/stat)' if 'jobs2_steal_cores' in results else '') + '.')
+                   '(/proc/stat)' if 'jobs2_steal_cores' in results else '')
+                + (f'; the machine\'s own speed-up, {results["job_drives"]} pure-Python '
+                   f'loops in separate processes 2 at a time against 1, beside each run: '
+                   f'{results["control_speedup"]["median"]:.2f}x'
+                   if 'control_speedup' in results else '') + '.')
     return '\n'.join(text) + '\n'
 
 
