@@ -97,13 +97,19 @@ def _serve_the_model(peer):
             if found else {}
 
     def sources_in_use():
+        # A fixed source is named from the start, and the latest inputs
+        # status may be one the node sent before its first message was
+        # taken: wait for one that counts both inputs' messages.
         centring()
         values = status('steer_feedback: sources')
+        counted = status('steer_feedback: inputs')
         return (values.get('steer source'), values.get(
-            'motion source')) == ('joint_state', 'odometry')
-    peer.wait_for(sources_in_use, 30.0, 'the sources in use')
+            'motion source')) == ('joint_state', 'odometry') and all(
+            int(counted.get(f'{topic} accepted', 0)) > 0
+            for topic in ('steering/joint_states', 'vehicle/odometry'))
+    peer.wait_for(sources_in_use, 30.0,
+                  'the sources in use, with messages of both accepted')
     values = status('steer_feedback: inputs')
     assert values['steering/joint_states rejected'] == '0'
     assert values['vehicle/odometry rejected'] == '0'
-    assert int(values['steering/joint_states accepted']) > 0
     return commands
