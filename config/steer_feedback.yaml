@@ -46,6 +46,7 @@
       steering_joints: [steering_joint]  # or the left and right hinges (mean)
       steering_joint_angle: road_wheel  # road_wheel | hand_wheel
       max_joints: 256                   # most joints of a JointState input; more: refused unread
+      queue_depth: 10                   # kept per input between ticks; a coarse /clock needs its step's count (start-up only)
       hand_wheel_joint: hand_wheel      # joint in handwheel/joint_states
       max_hand_wheel_angle: 12.566370614359172  # rad, 2 turns
       max_hand_wheel_rate: 60.0    # rad/s

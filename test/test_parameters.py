@@ -106,7 +106,9 @@ def test_a_tire_beyond_eqs_1_to_3_names_the_load():
                                   if spec.read_only])
 def test_a_read_only_parameter_keeps_its_value(name):
     spec = PARAMETERS[name]
-    changed = {'events': 'single', 10.0: 9.0, 0: 1}[spec.default]
+    default = spec.default
+    changed = ('single' if default == 'events' else default + 1
+               if isinstance(default, int) else default - 1.0)
     error = refusal({name: changed}, previous=dict(DEFAULTS))
     assert error.field == name and 'read-only' in str(error)
 

@@ -37,11 +37,12 @@ NODE_NAME = 'steer_feedback'
 
 @dataclass(frozen=True)
 class NodeSettings:
-    """What only the node uses: its timer, executor and scheduling."""
+    """What only the node uses: its timer, executor, scheduling, queues."""
 
     rate_hz: float = quantity(1000.0, 'Hz', 1.0, 10000.0)
     executor: str = choice('events', ('events', 'single'))
     realtime_priority: int = quantity(0, '', 0, 99)
+    queue_depth: int = quantity(10, '', 1, 1000)
 
     def __post_init__(self):
         check_fields(self)
@@ -290,6 +291,13 @@ PARAMETERS = {
         '(steering/joint_states, handwheel/joint_states) may list; a longer '
         "message is refused before it is read, counted as 'too many "
         "joints', so its size cannot slow the loop"),
+    'input.queue_depth': _spec(
+        'node', 'queue_depth', 'messages kept of each input between two '
+        'ticks (DDS keep last), the most a tick takes of one: it bounds what '
+        'a flood costs a tick; on simulated time with a coarse /clock '
+        '(ros2 bag play --clock: 40 Hz) the inputs of one clock step beyond '
+        'it are lost, so raise it to them (25 for a 1 kHz bag); start-up '
+        'only', read_only=True),
     'input.hand_wheel_joint': _spec(
         'config', 'hand_wheel_joint', "name of the device's joint in "
         'handwheel/joint_states (not empty)'),

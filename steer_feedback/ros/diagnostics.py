@@ -160,14 +160,15 @@ def waiting_inputs(loop):
 
 
 def inputs_status(loop, counts, window, tick_time, *, new_rejections,
-                  input_quiet, timeout):
+                  input_quiet, timeout, queue_depth=None):
     """
     Build the inputs status over a window: ERROR when ticks faded for them.
 
     counts: {topic: InputCount} of the node's inputs; tick_time: the loop
     time of the latest tick [s] (ages are given at it); input_quiet:
     steady seconds since the latest input message; timeout: input.timeout
-    [s].
+    [s]; queue_depth: input.queue_depth, reported when given (what a
+    replay compares its clock steps with).
     """
     status = _status('inputs')
     result = loop.last
@@ -188,6 +189,8 @@ def inputs_status(loop, counts, window, tick_time, *, new_rejections,
     _kv(status, 'slip source', result.slip_source)
     _kv(status, 'ticks faded for stale input', window.stale_ticks)
     _kv(status, 'ticks in the period', window.ticks)
+    if queue_depth is not None:
+        _kv(status, 'kept of each input between ticks', queue_depth)
     refused = refused_inputs(counts)
     for text in refused:
         _kv(status, 'refusing', text)

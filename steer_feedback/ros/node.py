@@ -58,7 +58,7 @@ from steer_feedback.feedback.front_axle import limit_by_load
 from steer_feedback.feedback.link import LinkDelay
 from steer_feedback.messages import joint_count, message_handlers
 from steer_feedback.messages import TOO_MANY_JOINTS
-from steer_feedback.parameters import PARAMETERS, settings_from
+from steer_feedback.parameters import NodeSettings, PARAMETERS, settings_from
 from steer_feedback.ros import diagnostics
 from steer_feedback.ros.adapters import adapter_inputs, LATCHED_QOS
 from steer_feedback.ros.diagnostics import INPUT_TOPICS, InputCount
@@ -85,8 +85,8 @@ MESSAGE_CLASSES = {STEERING_JOINT_TOPIC: JointState,
                    TWIST_TOPIC: TwistStamped, JOY_TOPIC: Joy}
 
 # Messages held per input between two ticks (DDS keep last), and the most a
-# tick takes of each.
-INPUT_DEPTH = 10
+# tick takes of each: input.queue_depth's default.
+INPUT_DEPTH = NodeSettings().queue_depth
 # Period of the steady-clock watchdog [s]: while the loop is stalled, the
 # faded torque goes out at this rate.
 WATCHDOG_PERIOD = 0.01
@@ -233,9 +233,10 @@ class SteerFeedbackNode(IntakeNode):
         """Subscribe to the inputs, which the ticks take (ros/intake.py)."""
         # Best effort subscriptions match reliable and best-effort
         # publishers alike.  No executor dispatches the inputs: each tick
-        # takes at most INPUT_DEPTH messages of each (keep last
-        # INPUT_DEPTH), so a flood costs a tick a bounded amount of work.
-        qos_in = QoSProfile(depth=INPUT_DEPTH,
+        # takes at most input.queue_depth messages of each (keep last as
+        # many), so a flood costs a tick a bounded amount of work.
+        self.queue_depth = self.get_parameter('input.queue_depth').value
+        qos_in = QoSProfile(depth=self.queue_depth,
                             history=HistoryPolicy.KEEP_LAST,
                             reliability=ReliabilityPolicy.BEST_EFFORT)
         loop = self.loop
@@ -394,7 +395,7 @@ class SteerFeedbackNode(IntakeNode):
         Returns
         -------
         int
-            How many were taken, at most INPUT_DEPTH of each input.
+            How many were taken, at most input.queue_depth of each input.
 
         """
         return self.intake.drain(now)
@@ -562,7 +563,7 @@ class SteerFeedbackNode(IntakeNode):
                 self.loop, self.input_counts, window, self._tick_time,
                 new_rejections=new_rejections,
                 input_quiet=time.perf_counter() - self._last_input,
-                timeout=timeout),
+                timeout=timeout, queue_depth=self.queue_depth),
             diagnostics.sources_status(self.loop, self._tick_time),
             diagnostics.loop_status(
                 self.loop, window, self._rate_hz, timeout=timeout,

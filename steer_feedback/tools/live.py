@@ -69,8 +69,9 @@ WINDOW_S = 10.0  # s of bag time read (and written) at a time
 # whose outputs were sent before DDS matched them is then not the only one.
 HANDSHAKE_STEPS = 20
 # The messages the node keeps of each input between two of its drains
-# (ros/node.py INPUT_DEPTH, keep last): a /clock interval with more of one
-# input, in --lockstep, loses the older ones by design.
+# (input.queue_depth, keep last; its default, which the node reports in
+# /diagnostics): a /clock interval with more of one input, in --lockstep,
+# loses the older ones by design.
 NODE_INPUT_DEPTH = 10
 
 
@@ -116,6 +117,7 @@ class LiveReplay:
         self.delivered = None  # {topic: messages the node took}, if known
         # {topic: most messages of it between two /clock messages}
         self.crowded = {}
+        self.queue_depth = NODE_INPUT_DEPTH  # the node's, once it says it
         self.interrupted = False
         self._counts = None  # (monotonic time, {topic: taken}) from the node
         self._diagnostics = 0  # /diagnostics messages heard
@@ -166,6 +168,10 @@ class LiveReplay:
         # import) has no keys: the counts are of the topics it reports.
         for status in msg.status:
             values = {kv.key: kv.value for kv in status.values}
+            try:
+                self.queue_depth = int(values['kept of each input between ticks'])
+            except (KeyError, ValueError):
+                pass
             counts = {}
             for topic in ALL_INPUTS:
                 try:

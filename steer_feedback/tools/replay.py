@@ -35,7 +35,6 @@ from steer_feedback.tools.bag_io import remove_output, STORAGES
 from steer_feedback.tools.errors import node_settings, run_command, ToolError
 from steer_feedback.tools.live import LiveError, LiveReplay
 from steer_feedback.tools.live import LOCKSTEP_MISSING, LOCKSTEP_TIMEOUT
-from steer_feedback.tools.live import NODE_INPUT_DEPTH
 from steer_feedback.tools.outputs import agreement, read_outputs
 from steer_feedback.tools.progress import progress_bar
 from steer_feedback.tools.stream_io import (BackgroundWriter, bag_duration,
@@ -392,14 +391,15 @@ def _report_live(args, live):
           f' received {counts[TORQUE_TOPIC]} torque and '
           f'{counts[MOMENT_TOPIC]} moment messages; publishing was at '
           f'most {live.late_max * 1e3:.1f} ms late; wrote {args.output}')
-    crowded = {t: n for t, n in live.crowded.items() if n > NODE_INPUT_DEPTH}
+    crowded = {t: n for t, n in live.crowded.items() if n > live.queue_depth}
     if crowded:
         text = ', '.join(f'{n} of {t}' for t, n in crowded.items())
         print(f'note: up to {text} come between two /clock messages, more '
               f'than the node keeps of an input between its drains '
-              f'({NODE_INPUT_DEPTH}): it loses the older ones unless it '
-              'drains them between its ticks; a faster --clock-hz keeps '
-              'them', file=sys.stderr)
+              f'(input.queue_depth {live.queue_depth}): it loses the older '
+              'ones unless it drains them between its ticks; start it with '
+              f'-p input.queue_depth:={max(crowded.values())}, or a faster '
+              '--clock-hz, to keep them', file=sys.stderr)
     if lost is None:
         print('note: the node reported no input counts in /diagnostics: '
               'messages lost in transit cannot be counted', file=sys.stderr)

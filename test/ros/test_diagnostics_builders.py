@@ -72,6 +72,7 @@ def test_each_input_s_observed_rate_is_reported():
                'steering/angle': silent}, _window({}), now,
         new_rejections=0, input_quiet=0.0, timeout=0.1)
     values = {kv.key: kv.value for kv in status.values}
+    assert 'kept of each input between ticks' not in values
     assert values['steering/joint_states observed rate [Hz]'] == '10.0'
     assert 700.0 < float(values['wheel/speed observed rate [Hz]']) < 1500.0
     assert values['steering/angle observed rate [Hz]'] == 'unknown'

@@ -207,3 +207,19 @@ def test_a_coarse_lockstep_clock_says_the_node_drops_inputs(
     assert lost < 3 * 3001
     if lost:
         assert 'warning: the node did not get' in done.stderr
+    assert '-p input.queue_depth:=25' in done.stderr
+
+
+def test_a_deeper_input_queue_keeps_a_coarse_clock_s_inputs(
+        short_bag, offline, tmp_path):
+    # The note's remedy: input.queue_depth 25 keeps the 25 of each input
+    # a 40 Hz clock step holds, so every input reaches the node, which
+    # reports the depth it was started with, and the ticks see the
+    # interval means offline --clock-hz 40 models.
+    output = tmp_path / 'deep40'
+    done = run_with_node(short_bag, output, SIM + [
+        '-p', 'input.queue_depth:=25'], ['--clock', '--lockstep'])
+    assert 'between two /clock messages' not in done.stderr
+    assert inputs_lost(output) == 0
+    modelled, _ = moment_agreement(offline[40.0], output)
+    assert modelled['max'] < 0.01 * LIMIT, modelled
