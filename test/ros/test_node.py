@@ -23,7 +23,7 @@ from steer_feedback.model import contact_patch, friction_moment_limit
 from steer_feedback.model import TireParameters
 from steer_feedback.ros.node import SteerFeedbackNode
 from support.dds import PARAMS, Peer, SimClock, Spinner, start_node
-from support.dds import stop_node
+from support.dds import retire, stop_node
 
 DEG = math.pi / 180.0
 TIRE = TireParameters()
@@ -310,8 +310,7 @@ def test_shutdown_commands_zero_torque_last(context, sig):
         assert peer.count(peer.torque) == received
         assert peer.latest(peer.torque) == 0.0
     finally:
-        if process.poll() is None:
-            process.kill()
+        retire(process, peer)
         spinner.stop()
         peer.destroy_node()
 
@@ -489,8 +488,7 @@ def test_rejections_are_logged_at_a_throttled_rate(context):
         time.sleep(0.2)
         code, output = stop_node(process)
     finally:
-        if process.poll() is None:
-            process.kill()
+        retire(process, peer)
         spinner.stop()
         peer.destroy_node()
     stamps = [float(re.search(r'\[(\d+\.\d+)\]', line).group(1))

@@ -327,11 +327,33 @@ def node_and_peer(context, *ros_args, params=PARAMS, ticking=True):
         peer.wait_connected(ticking=ticking)
         yield process, peer
     finally:
-        if process.poll() is None:
-            process.kill()
-            process.communicate()
+        retire(process, peer)
         spinner.stop()
         peer.destroy_node()
+
+
+def retire(process, peer=None, timeout=10.0):
+    """
+    Stop a node process at a test's end: SIGINT (SIGKILL if it hangs).
+
+    A node stopped by a signal it handles tells DDS that it leaves; a
+    killed one is dropped only when its lease runs out (Fast DDS: 20 s),
+    by a DDS thread of this process, at whatever this process then does.
+    Tearing nodes down while DDS drops others is the suspected cause of
+    the test process's rare segmentation faults in destroy_node (two in
+    five fresh-clone runs, never reproduced alone).  With ``peer`` (still
+    spinning), wait up to 5 s for its graph to lose the node, so that
+    its leaving is handled before the peer is destroyed.
+    """
+    if process.poll() is not None:
+        return
+    before = len(peer.get_node_names_and_namespaces()) if peer else 0
+    stop_node(process, timeout=timeout)
+    if peer is not None:
+        deadline = time.monotonic() + 5.0
+        while (time.monotonic() < deadline
+               and len(peer.get_node_names_and_namespaces()) >= before):
+            time.sleep(0.01)
 
 
 def stop_node(process, sig=signal.SIGINT, timeout=10.0):
