@@ -35,6 +35,7 @@ statuses are built in ros/diagnostics.py, the ticks are counted by
 ros/loop_statistics.py, and ros/main.py runs the node (executor, signals).
 """
 
+import math
 import time
 
 from builtin_interfaces.msg import Time
@@ -90,6 +91,8 @@ INPUT_DEPTH = NodeSettings().queue_depth
 # Period of the steady-clock watchdog [s]: while the loop is stalled, the
 # faded torque goes out at this rate.
 WATCHDOG_PERIOD = 0.01
+# Shortest steady time [s] between two warnings of one input's rejections.
+REJECTION_WARNING_PERIOD = 1.0
 
 __all__ = ['EFFORT_TOPIC', 'INPUT_TOPICS', 'MOMENT_TOPIC',
            'SteerFeedbackNode', 'TORQUE_TOPIC']
@@ -366,6 +369,7 @@ class SteerFeedbackNode(IntakeNode):
     def _input_handler(self, topic, handler, scalar):
         logger = self.get_logger()
         count = self.input_counts[topic]
+        warned = [-math.inf]  # steady time of this input's last warning
 
         def take(msg, now):
             reason = handler(msg, now)
@@ -375,10 +379,16 @@ class SteerFeedbackNode(IntakeNode):
             rejected = count.rejected
             rejected[reason] = rejected.get(reason, 0) + 1
             count.rejected_time, count.reason = now, reason
-            shown = repr(msg.data) if scalar else 'a message'
-            logger.warning(
-                f'rejected {topic} = {shown}: {reason} (counted; '
-                'the last good value is held)', throttle_duration_sec=1.0)
+            # At most one warning a second per input, throttled here:
+            # rclpy's throttle_duration_sec still inspects the caller's
+            # frame on each call, about 0.5 ms, which a stream of bad
+            # messages would pay on every one (bench/joint_flood.py).
+            steady = time.monotonic()
+            if steady - warned[0] >= REJECTION_WARNING_PERIOD:
+                warned[0] = steady
+                shown = repr(msg.data) if scalar else 'a message'
+                logger.warning(f'rejected {topic} = {shown}: {reason} '
+                               '(counted; the last good value is held)')
             # refused unread: the tick takes no more of it (Intake.drain)
             return reason == TOO_MANY_JOINTS
         return take

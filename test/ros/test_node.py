@@ -496,9 +496,9 @@ def test_rejections_are_logged_at_a_throttled_rate(context):
               if 'rejected steering/rate' in line]
     # 1020 rejections, logged at most once a second by the node's own log
     # stamps: a slow machine spreads them over more seconds, not more lines
-    # a second.  (Log stamps and rclpy's throttle are both system time, but
-    # a line is stamped after its throttle check: a process preempted in
-    # between shortens the next gap by as much.)
+    # a second.  (Log stamps are system time and the node's throttle steady
+    # time, and a line is stamped after its throttle check: a process
+    # preempted in between shortens the next gap by as much.)
     assert stamps, output
     assert all(b - a >= 0.5 for a, b in zip(stamps, stamps[1:])), output
     assert len(stamps) <= 2 + (stamps[-1] - stamps[0]) / 0.99
