@@ -274,9 +274,11 @@ def loop_status(loop, window, rate_hz, *, timeout, sim_time,
     the output (no tick, no input): ERROR.
     """
     status = _status('loop')
-    gap = window.worst_gap
+    # Judged as stated: the rate to 0.1 Hz and the gap to 1 us, so that a
+    # report at 799.96 Hz, shown as 800.0, is not WARN below 800.
+    rate, gap = round(window.rate, 1), round(window.worst_gap, 6)
     _kv(status, 'rate target [Hz]', f'{rate_hz:g}')
-    _kv(status, 'rate achieved [Hz]', f'{window.rate:.1f}')
+    _kv(status, 'rate achieved [Hz]', f'{rate:.1f}')
     _kv(status, 'worst gap between ticks [ms]', f'{gap * 1e3:.3f}')
     _kv(status, 'tick work max [ms]', f'{window.work_max * 1e3:.3f}')
     _kv(status, 'ticks overran', window.overruns)
@@ -297,7 +299,7 @@ def loop_status(loop, window, rate_hz, *, timeout, sim_time,
                           'paused)')
         return _level(status, OK, f'simulated time: {window.ticks} ticks '
                       f'on /clock, {figures}')
-    ratio = window.rate / rate_hz
+    ratio = rate / rate_hz
     figures = f'loop at {ratio:.0%} of its rate, {figures}'
     if ratio < ERROR_RATE or gap > timeout:
         return _level(status, ERROR, figures)

@@ -6,7 +6,7 @@
 from diagnostic_msgs.msg import DiagnosticStatus
 from steer_feedback.feedback import FeedbackLoop
 from steer_feedback.ros.diagnostics import InputCount, inputs_status
-from steer_feedback.ros.diagnostics import stale_topics
+from steer_feedback.ros.diagnostics import loop_status, stale_topics
 from steer_feedback.ros.loop_statistics import LoopWindow
 
 STEP = 1e-3
@@ -76,3 +76,22 @@ def test_each_input_s_observed_rate_is_reported():
     assert values['steering/joint_states observed rate [Hz]'] == '10.0'
     assert 700.0 < float(values['wheel/speed observed rate [Hz]']) < 1500.0
     assert values['steering/angle observed rate [Hz]'] == 'unknown'
+
+
+def test_the_loop_is_judged_by_the_figures_it_states():
+    """799.96 Hz shows as 800.0 and is OK, as 800 is; 799.94 is WARN."""
+    loop = FeedbackLoop()
+    levels = []
+    for rate in (799.96, 800.0, 799.94):
+        window = LoopWindow(ticks=800, elapsed=1.0, rate=rate,
+                            worst_gap=0.0059222, work_max=0.005,
+                            overruns=0, stale_ticks=0, starting_ticks=0,
+                            stale={})
+        status = loop_status(loop, window, 1000.0, timeout=0.1,
+                             sim_time=False)
+        values = {kv.key: kv.value for kv in status.values}
+        levels.append((values['rate achieved [Hz]'], status.level))
+        assert values['worst gap between ticks [ms]'] == '5.922'
+    assert levels == [('800.0', DiagnosticStatus.OK),
+                      ('800.0', DiagnosticStatus.OK),
+                      ('799.9', DiagnosticStatus.WARN)]
