@@ -44,6 +44,7 @@ import threading
 import time
 
 import numpy as np
+from steer_feedback.parameters import NodeSettings
 from steer_feedback.tools.errors import ToolError
 from steer_feedback.tools.live_pieces import empty_piece, joined, Schedules
 from steer_feedback.tools.live_pieces import split, take
@@ -69,10 +70,10 @@ WINDOW_S = 10.0  # s of bag time read (and written) at a time
 # whose outputs were sent before DDS matched them is then not the only one.
 HANDSHAKE_STEPS = 20
 # The messages the node keeps of each input between two of its drains
-# (input.queue_depth, keep last; its default, which the node reports in
-# /diagnostics): a /clock interval with more of one input, in --lockstep,
-# loses the older ones by design.
-NODE_INPUT_DEPTH = 10
+# (input.queue_depth, keep last: its default until the node reports its
+# own in /diagnostics): a /clock interval with more of one input, in
+# --lockstep, loses the older ones by design.
+NODE_INPUT_DEPTH = NodeSettings().queue_depth
 
 
 class LiveError(ToolError):
